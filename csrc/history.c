@@ -1,0 +1,282 @@
+/* history.c -- time histories of the contact force, wheel and rail motion
+ * for a piecewise-linear excitation and an impact velocity (eqs 44-48 with
+ * the shift theorem).
+ *
+ * X(t) = sum_g H(t - tau_g) x_g(t - tau_g), where group g collects the terms
+ * with delay tau_g: x_g = L^-1[sum (c A_X/s^2 + d A_X/s) (+ v0 B_X if tau_g = 0)].
+ * For t - tau_g >= tmin the window contour is used; the groups active there
+ * are a prefix of the groups sorted by delay, so their node weights are
+ * combined as C_k = sum_g W_gk exp(s_k (tau_last - tau_g)) and one
+ * exponential sum serves them all.  For 0 < t - tau_g < tmin, fixed Talbot;
+ * at t = tau_g the initial-value theorem.  Left-half-plane poles of the
+ * continued transfer function that lie between the Bromwich line and the
+ * contour's ray contribute their residues explicitly. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include "wrcontact.h"
+
+
+#define TALBOT_M 22
+#define MAX_POLES 4
+
+struct wrc_history_ws {
+    wrc_window win[2];   /* [0] fine (level), [1] coarse (level - 1) for the error */
+    int nwin;
+    double tmin, tmax;
+    size_t cap;          /* nodes allocated per window */
+    double complex *s[2], *W[2];
+    double complex *g[3]; /* base values per kind at the nodes (scratch) */
+    double complex *C;    /* combined weights */
+    double *tmp;          /* nt-sized scratch grows on demand */
+    size_t ntmp;
+};
+
+/* numerator N and Dt of base(out, kind) = N/Dt for all three kinds. */
+static void base_num(const wrc_system *sys, int out, double complex s, double complex N[3],
+                     double complex *Dt)
+{
+    double m = sys->wheel.mw;
+    double complex Mk = m * s * s + sys->wheel.ksusp;
+    double complex R = wrc_receptance(&sys->track, s);
+    double complex P = 1.0 / sys->wheel.kH + R;
+    double complex A, B;
+    switch (out) {
+    case WRC_OUT_F:     A = Mk;          B = -m;          break;
+    case WRC_OUT_U:     A = 1.0;         B = m * P;       break;
+    case WRC_OUT_UDOT:  A = s;           B = m * s * P;   break;
+    case WRC_OUT_W0:    A = -R * Mk;     B = m * R;       break;
+    default:            A = -s * R * Mk; B = m * s * R;   break;
+    }
+    N[0] = A / s;
+    N[1] = A / (s * s);
+    N[2] = B;
+    *Dt = 1.0 + Mk * P;
+}
+
+/* Initial values x(0+) of L^-1[base(out, kind)] (initial-value theorem). */
+static double initial_value(const wrc_system *sys, int out, int kind)
+{
+    if (out == WRC_OUT_F && kind == 0) return sys->wheel.kH;
+    if (out == WRC_OUT_UDOT && kind == 2) return 1.0;
+    return 0.0;
+}
+
+wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int with_err)
+{
+    if (!(tmax > 0.0 && isfinite(tmax)) || !(omega_max >= 0.0 && isfinite(omega_max)) ||
+        level < 1 || level > 3)
+        return NULL;
+    wrc_history_ws *ws = calloc(1, sizeof *ws);
+    if (!ws) return NULL;
+    ws->tmax = tmax;
+    ws->tmin = tmax / 2000.0;
+    ws->nwin = with_err ? 2 : 1;
+    for (int i = 0; i < ws->nwin; i++) {
+        wrc_window_spec sp = {ws->tmin, tmax, 0.0, omega_max, 0.0, level - i};
+        if (wrc_window_plan(&sp, &ws->win[i])) goto fail;
+        if (ws->win[i].n > ws->cap) ws->cap = ws->win[i].n;
+    }
+    for (int i = 0; i < ws->nwin; i++) {
+        ws->s[i] = malloc(ws->cap * sizeof(double complex));
+        ws->W[i] = malloc(ws->cap * sizeof(double complex));
+        if (!ws->s[i] || !ws->W[i]) goto fail;
+        if (wrc_window_nodes(&ws->win[i], ws->s[i], ws->W[i])) goto fail;
+    }
+    for (int k = 0; k < 3; k++)
+        if (!(ws->g[k] = malloc(ws->cap * sizeof(double complex)))) goto fail;
+    if (!(ws->C = malloc(ws->cap * sizeof(double complex)))) goto fail;
+    return ws;
+fail:
+    wrc_history_free(ws);
+    return NULL;
+}
+
+void wrc_history_free(wrc_history_ws *ws)
+{
+    if (!ws) return;
+    for (int i = 0; i < 2; i++) {
+        free(ws->s[i]);
+        free(ws->W[i]);
+    }
+    for (int k = 0; k < 3; k++) free(ws->g[k]);
+    free(ws->C);
+    free(ws->tmp);
+    free(ws);
+}
+
+size_t wrc_history_nodes(const wrc_history_ws *ws) { return ws->win[0].n; }
+double wrc_history_tmin(const wrc_history_ws *ws) { return ws->tmin; }
+
+/* Is p between the Bromwich segment/line and the ray (so its residue must be
+ * added)?  The enclosed side of the upward ray is its left side. */
+static int swept(const wrc_window *w, double complex p)
+{
+    if (!(cimag(p) > w->Omega) || !(creal(p) < w->sigma0)) return 0;
+    double complex d = cexp(I * w->theta), r = p - (w->sigma0 + I * w->Omega);
+    return cimag(conj(d) * r) < 0.0;
+}
+
+/* Group coefficient for kind k: sum over the terms of the group. */
+typedef struct {
+    double tau, c, d, b; /* b = v0 on the group at tau = 0 */
+} group;
+
+static int make_groups(const wrc_excitation *ex, double v0, group *gr, size_t cap, size_t *ng)
+{
+    size_t n = 0;
+    if (v0 != 0.0 && (ex->n == 0 || ex->tau[0] != 0.0)) {
+        gr[n++] = (group){0.0, 0.0, 0.0, v0};
+    }
+    for (size_t k = 0; k < ex->n; k++) {
+        if (k > 0 && ex->tau[k] < ex->tau[k - 1]) return WRC_EDOM;
+        if (n > 0 && gr[n - 1].tau == ex->tau[k]) {
+            gr[n - 1].c += ex->c[k];
+            gr[n - 1].d += ex->d[k];
+        } else {
+            if (n >= cap) return WRC_ENOMEM;
+            gr[n++] = (group){ex->tau[k], ex->c[k], ex->d[k], ex->tau[k] == 0.0 ? v0 : 0.0};
+        }
+    }
+    *ng = n;
+    return WRC_OK;
+}
+
+/* Talbot value of group g at time tt in (0, tmin). */
+static double talbot_group(const wrc_system *sys, int out, const group *g, double tt, int M)
+{
+    double complex s[32], W[32];
+    wrc_talbot_contour(0.0, 2.0 * M / (5.0 * tt), 1.0, tt, M, s, W);
+    double acc = 0.0;
+    for (int k = 0; k < M; k++) {
+        double complex N[3], Dt;
+        base_num(sys, out, s[k], N, &Dt);
+        double complex G = (g->d * N[0] + g->c * N[1] + g->b * N[2]) / Dt;
+        acc += cimag(W[k] * G);
+    }
+    return acc;
+}
+
+/* One evaluation of the contour part with window i into x (added). */
+static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int out,
+                        const group *gr, size_t ng, const double *t, size_t nt, double *x)
+{
+    const wrc_window *w = &ws->win[i];
+    const double complex *s = ws->s[i], *W = ws->W[i];
+    size_t n = w->n;
+    for (size_t k = 0; k < n; k++) {
+        double complex N[3], Dt;
+        base_num(sys, out, s[k], N, &Dt);
+        for (int q = 0; q < 3; q++) ws->g[q][k] = W[k] * N[q] / Dt;
+    }
+    /* left poles in the swept region and their residues N(p)/Dt'(p) */
+    double complex p[MAX_POLES], res[MAX_POLES][3];
+    size_t np = 0, nfound = 0;
+    int st = wrc_left_poles(sys, p, MAX_POLES, &nfound);
+    if (st != WRC_OK && st != WRC_ENOCONV) return st;
+    for (size_t j = 0; j < nfound && j < MAX_POLES; j++) {
+        if (!swept(w, p[j])) continue;
+        double complex N[3], Dt, dD = wrc_Dt_ds(sys, p[j]);
+        base_num(sys, out, p[j], N, &Dt);
+        for (int q = 0; q < 3; q++) res[np][q] = N[q] / dD;
+        p[np++] = p[j];
+    }
+    if (st == WRC_ENOCONV) return st;
+
+    /* walk through t (sorted) with the active prefix of groups */
+    size_t j = 0, m = 0; /* m: number of contour-active groups */
+    memset(ws->C, 0, n * sizeof(double complex));
+    double tau_ref = 0.0;
+    while (j < nt) {
+        /* advance m to all groups with tau_g + tmin <= t_j */
+        size_t m_new = m;
+        while (m_new < ng && gr[m_new].tau + ws->tmin <= t[j]) m_new++;
+        for (; m < m_new; m++) {
+            const group *g = &gr[m];
+            for (size_t k = 0; k < n; k++) {
+                double complex Gk = g->d * ws->g[0][k] + g->c * ws->g[1][k] + g->b * ws->g[2][k];
+                ws->C[k] = ws->C[k] * cexp(s[k] * (g->tau - tau_ref)) + Gk;
+            }
+            tau_ref = g->tau;
+        }
+        /* run of points with the same active set */
+        size_t j1 = j;
+        while (j1 < nt && (m == ng || t[j1] < gr[m].tau + ws->tmin)) j1++;
+        if (m > 0) {
+            size_t len = j1 - j;
+            if (len > ws->ntmp) {
+                double *nb = realloc(ws->tmp, len * sizeof(double));
+                if (!nb) return WRC_ENOMEM;
+                ws->tmp = nb;
+                ws->ntmp = len;
+            }
+            for (size_t q = 0; q < len; q++) ws->tmp[q] = t[j + q] - tau_ref;
+            wrc_expsum_add(s, ws->C, n, ws->tmp, len, x + j);
+            for (size_t q = 0; q < len; q++) {
+                for (size_t gi = 0; gi < m; gi++) {
+                    double tt = t[j + q] - gr[gi].tau;
+                    for (size_t pj = 0; pj < np; pj++) {
+                        double complex r = gr[gi].d * res[pj][0] + gr[gi].c * res[pj][1] +
+                                           gr[gi].b * res[pj][2];
+                        x[j + q] += 2.0 * creal(r * cexp(p[pj] * tt));
+                    }
+                }
+            }
+        }
+        j = j1;
+    }
+    return WRC_OK;
+}
+
+int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitation *ex,
+                    double v0, int out, const double *t, size_t nt, double *x, double *err)
+{
+    int bad;
+    if (wrc_system_check(sys, &bad) || wrc_excitation_check(ex) || !isfinite(v0) || out < 0 ||
+        out >= WRC_NOUT)
+        return WRC_EDOM;
+    for (size_t j = 0; j < nt; j++) {
+        if (!isfinite(t[j]) || t[j] > ws->tmax * (1.0 + 1e-12)) return WRC_EDOM;
+        if (j > 0 && t[j] < t[j - 1]) return WRC_EDOM;
+    }
+    if (ex->n > SIZE_MAX / 2) return WRC_ESIZE;
+    group stackg[16];
+    group *gr = stackg;
+    size_t cap = ex->n + 1, ng = 0;
+    if (cap > 16) {
+        gr = malloc(cap * sizeof *gr);
+        if (!gr) return WRC_ENOMEM;
+    }
+    int st = make_groups(ex, v0, gr, cap, &ng);
+    if (st) goto done;
+    for (size_t j = 0; j < nt; j++) x[j] = 0.0;
+    st = contour_part(ws, 0, sys, out, gr, ng, t, nt, x);
+    if (st) goto done;
+    if (err) {
+        for (size_t j = 0; j < nt; j++) err[j] = 0.0;
+        if (ws->nwin > 1) {
+            st = contour_part(ws, 1, sys, out, gr, ng, t, nt, err);
+            if (st) goto done;
+            for (size_t j = 0; j < nt; j++) err[j] = fabs(err[j] - x[j]);
+        }
+    }
+    /* groups just switched on: Talbot, or the initial value at t = tau */
+    for (size_t j = 0; j < nt; j++) {
+        for (size_t gi = 0; gi < ng; gi++) {
+            double tt = t[j] - gr[gi].tau;
+            if (tt < 0.0 || tt >= ws->tmin) continue;
+            if (tt == 0.0) {
+                x[j] += gr[gi].d * initial_value(sys, out, 0) + gr[gi].c * initial_value(sys, out, 1) +
+                        gr[gi].b * initial_value(sys, out, 2);
+            } else {
+                double v = talbot_group(sys, out, &gr[gi], tt, TALBOT_M);
+                x[j] += v;
+                if (err) err[j] += fabs(v - talbot_group(sys, out, &gr[gi], tt, TALBOT_M - 4));
+            }
+        }
+    }
+done:
+    if (gr != stackg) free(gr);
+    return st;
+}

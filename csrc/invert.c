@@ -1,0 +1,333 @@
+/* invert.c -- numerical inverse Laplace transforms.
+ *
+ *   f(t) = (1/(2 pi i)) int_Br F(s) e^{st} ds        (eq 62, s [1/s], t [s])
+ *
+ * Every method is written as nodes s_k and weights so that one vectorised
+ * evaluation of F serves it; for real f only the upper half of a contour
+ * symmetric about the real axis is used: f(t) = sum_k Im(W_k F(s_k) e^{s_k t}).
+ *   - Talbot (fixed Talbot of Abate-Valko and Talbot's parametrised contour);
+ *   - a window contour (Bromwich segment + ray, Gauss-Legendre panels) that
+ *     serves every t of a window [tmin, tmax] with one node set;
+ *   - Durbin's Fourier series on the Bromwich line with Levin-u acceleration;
+ *   - direct quadrature of the cosine form (GSL QAWF), as a reference.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_sum.h>
+#include "wrcontact.h"
+
+/* ---------------------------------------------------------------- Talbot */
+
+/* Talbot's contour s(th) = sigma + lambda (th cot th + i nu th), th in (-pi, pi),
+ * trapezoid rule with th_k = k pi / M.  Writes M nodes and weights W_k with
+ * f(t) = sum_k Im(W_k F(s_k)) (the e^{st} factor is included in W_k). */
+int wrc_talbot_contour(double sigma, double lambda, double nu, double t, int M,
+                       double complex *s, double complex *W)
+{
+    if (!(t > 0.0) || !(lambda > 0.0) || !(nu > 0.0) || M < 2 || !isfinite(sigma))
+        return WRC_EDOM;
+    for (int k = 0; k < M; k++) {
+        double th = k * WRC_PI / M;
+        double complex sk, dsk;
+        if (k == 0) {
+            sk = sigma + lambda;
+            dsk = I * lambda * nu;
+        } else {
+            double ct = cos(th) / sin(th), cs2 = 1.0 / (sin(th) * sin(th));
+            sk = sigma + lambda * (th * ct + I * nu * th);
+            dsk = lambda * (ct - th * cs2 + I * nu);
+        }
+        double complex w = cexp(sk * t) * dsk / M;
+        s[k] = sk;
+        W[k] = (k == 0) ? 0.5 * w : w;
+    }
+    return WRC_OK;
+}
+
+/* Fixed Talbot (Abate and Valko 2004): sigma = 0, nu = 1, lambda = 2M/(5t). */
+int wrc_talbot_nodes(double t, int M, double complex *s, double complex *w)
+{
+    return wrc_talbot_contour(0.0, 2.0 * M / (5.0 * t), 1.0, t, M, s, w);
+}
+
+int wrc_talbot_fixed(wrc_lfunc F, void *ctx, double t, int M, double complex *work, double *f)
+{
+    double complex *s = work, *W = work + M, *Fs = work + 2 * M;
+    int st = wrc_talbot_nodes(t, M, s, W);
+    if (st) return st;
+    if (F(s, Fs, (size_t)M, ctx)) return WRC_ECALLBACK;
+    double acc = 0.0;
+    for (int k = 0; k < M; k++) acc += cimag(W[k] * Fs[k]);
+    *f = acc;
+    return WRC_OK;
+}
+
+/* ---------------------------------------------------------- window contour */
+
+/* Gauss-Legendre nodes/weights on [-1, 1] from GSL's fixed table. */
+static int gl_rule(int n, double *x, double *w)
+{
+    gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)n);
+    if (!tb) return WRC_ENOMEM;
+    for (int i = 0; i < n; i++)
+        gsl_integration_glfixed_point(-1.0, 1.0, (size_t)i, x + i, w + i, tb);
+    gsl_integration_glfixed_table_free(tb);
+    return WRC_OK;
+}
+
+/* Level table: Gauss-Legendre points per panel (vertical, arm). */
+static const int level_nv[4] = {16, 24, 32, 40};
+static const int level_na[4] = {12, 16, 24, 32};
+
+int wrc_window_plan(const wrc_window_spec *sp, wrc_window *w)
+{
+    if (!(sp->tmin > 0.0 && sp->tmax > sp->tmin && isfinite(sp->tmax))) return WRC_EDOM;
+    if (!(isfinite(sp->sigma_max) && isfinite(sp->omega_max) && sp->omega_max >= 0.0))
+        return WRC_EDOM;
+    if (sp->level < 0 || sp->level > 3) return WRC_EDOM;
+    double theta = (sp->theta == 0.0) ? 160.0 * WRC_PI / 180.0 : sp->theta;
+    if (!(theta > 0.5 * WRC_PI && theta < WRC_PI)) return WRC_EDOM;
+    /* Distance of the Bromwich segment from the singularities: sigma0 tmax = 9
+     * keeps the growth e^{sigma0 t} of rounding errors below 1e4 while panels
+     * of width 5 d resolve the poles on the axis. */
+    double d = 9.0 / sp->tmax;
+    w->sigma0 = sp->sigma_max + d;
+    w->Omega = sp->omega_max + 8.0 * d;
+    w->theta = theta;
+    w->vert_width = 5.0 * d;
+    w->arm_v1 = 4.5 * d;
+    w->vmax = 45.0 / (fabs(cos(theta)) * sp->tmin);
+    w->nv = level_nv[sp->level];
+    w->na = level_na[sp->level];
+    size_t npv = (size_t)ceil(w->Omega / w->vert_width);
+    size_t npa = 1;
+    for (double b = w->arm_v1; b < w->vmax; b *= 2.0) npa++;
+    w->nvert = npv * (size_t)w->nv;
+    w->narm = npa * (size_t)w->na;
+    w->n = w->nvert + w->narm;
+    return WRC_OK;
+}
+
+int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W)
+{
+    double x[64], g[64];
+    size_t npv = w->nvert / (size_t)w->nv, k = 0;
+    int st = gl_rule(w->nv, x, g);
+    if (st) return st;
+    /* vertical: s = sigma0 + i y, ds = i dy, f = (1/pi) Im int F e^{st} ds */
+    for (size_t p = 0; p < npv; p++) {
+        double a = w->Omega * p / npv, b = w->Omega * (p + 1) / npv;
+        for (int i = 0; i < w->nv; i++, k++) {
+            double y = 0.5 * (a + b) + 0.5 * (b - a) * x[i];
+            s[k] = w->sigma0 + I * y;
+            W[k] = I * (0.5 * (b - a) * g[i]) / WRC_PI;
+        }
+    }
+    st = gl_rule(w->na, x, g);
+    if (st) return st;
+    double complex e = cexp(I * w->theta), s1 = w->sigma0 + I * w->Omega;
+    double a = 0.0, b = w->arm_v1;
+    while (k < w->n) {
+        for (int i = 0; i < w->na; i++, k++) {
+            double v = 0.5 * (a + b) + 0.5 * (b - a) * x[i];
+            s[k] = s1 + v * e;
+            W[k] = e * (0.5 * (b - a) * g[i]) / WRC_PI;
+        }
+        a = b;
+        b *= 2.0;
+    }
+    return WRC_OK;
+}
+
+/* ------------------------------------------------------ exponential sums */
+
+#define WRC_CHUNK 64
+#define WRC_RESEED 32
+
+static int is_uniform(const double *t, size_t nt, double *dt)
+{
+    if (nt < 3) return 0;
+    double h = (t[nt - 1] - t[0]) / (double)(nt - 1);
+    if (!(h > 0.0)) return 0;
+    double tol = 1e-11 * fmax(fabs(t[0]), fabs(t[nt - 1]));
+    for (size_t j = 1; j < nt; j++)
+        if (fabs(t[j] - (t[0] + h * (double)j)) > tol) return 0;
+    *dt = h;
+    return 1;
+}
+
+/* f[j] += sum_k Im(A_k e^{s_k t_j}).  On a uniform grid e^{s t} is advanced by
+ * one complex multiplication per step and re-seeded every WRC_RESEED steps,
+ * so the recurrence error stays below ~1e-14 relative.  Terms below
+ * e^{-575} (1e-250) relative to their weight are dropped: this keeps the
+ * arithmetic out of the slow subnormal range and skips the underflowing
+ * exponentials of far contour nodes altogether. */
+#define WRC_LOGTINY (-575.0)
+static void expsum_add(const double complex *s, const double complex *A, size_t n,
+                       const double *t, size_t nt, double *f)
+{
+    double h;
+    if (!is_uniform(t, nt, &h)) {
+        for (size_t j = 0; j < nt; j++) {
+            double acc = 0.0;
+            for (size_t k = 0; k < n; k++) {
+                double complex x = s[k] * t[j];
+                if (creal(x) > WRC_LOGTINY) acc += cimag(A[k] * cexp(x));
+            }
+            f[j] += acc;
+        }
+        return;
+    }
+    /* nodes decaying faster than e^{-1} per step: scalar recurrence until
+     * negligible (a few steps each) */
+    size_t nslow = n;
+    for (size_t k = 0; k < n; k++) {
+        if (!(creal(s[k]) * h < -1.0)) continue;
+        if (nslow == n) nslow = k;
+        double complex r = cexp(s[k] * h), e;
+        double x0 = creal(s[k]) * t[0];
+        if (x0 < WRC_LOGTINY) continue;
+        e = cexp(s[k] * t[0]);
+        for (size_t j = 0; j < nt && cabs(e) > 1e-250; j++) {
+            f[j] += cimag(A[k] * e);
+            e *= r;
+        }
+    }
+    /* the rest in chunks, vectorisable */
+    double er[WRC_CHUNK], ei[WRC_CHUNK], rr[WRC_CHUNK], ri[WRC_CHUNK];
+    double ar[WRC_CHUNK], ai[WRC_CHUNK];
+    for (size_t k0 = 0; k0 < n; k0 += WRC_CHUNK) {
+        size_t m = 0;
+        for (size_t i = 0; i < WRC_CHUNK && k0 + i < n; i++) {
+            size_t k = k0 + i;
+            if (creal(s[k]) * h < -1.0) {
+                ar[i] = ai[i] = rr[i] = ri[i] = 0.0;
+            } else {
+                double complex r = cexp(s[k] * h);
+                rr[i] = creal(r); ri[i] = cimag(r);
+                ar[i] = creal(A[k]); ai[i] = cimag(A[k]);
+            }
+            m = i + 1;
+        }
+        if (k0 >= nslow) break;
+        for (size_t j = 0; j < nt; j++) {
+            if (j % WRC_RESEED == 0) {
+                double tj = t[0] + h * (double)j;
+                int alive = 0;
+                for (size_t i = 0; i < m; i++) {
+                    double complex x = s[k0 + i] * tj;
+                    if (creal(x) < WRC_LOGTINY || (ar[i] == 0.0 && ai[i] == 0.0)) {
+                        er[i] = ei[i] = 0.0;
+                    } else {
+                        double complex e = cexp(x);
+                        er[i] = creal(e); ei[i] = cimag(e);
+                        alive = 1;
+                    }
+                }
+                if (!alive) break; /* Re s <= 0 here: they stay negligible */
+            }
+            double acc = 0.0;
+            for (size_t i = 0; i < m; i++) {
+                acc += ar[i] * ei[i] + ai[i] * er[i];
+                double xr = er[i] * rr[i] - ei[i] * ri[i];
+                double xi = er[i] * ri[i] + ei[i] * rr[i];
+                er[i] = xr; ei[i] = xi;
+            }
+            f[j] += acc;
+        }
+    }
+}
+
+void wrc_expsum(const double complex *s, const double complex *A, size_t n,
+                const double *t, size_t nt, double *f)
+{
+    for (size_t j = 0; j < nt; j++) f[j] = 0.0;
+    expsum_add(s, A, n, t, nt, f);
+}
+
+void wrc_expsum_add(const double complex *s, const double complex *A, size_t n,
+                    const double *t, size_t nt, double *f)
+{
+    expsum_add(s, A, n, t, nt, f);
+}
+
+/* ------------------------------------------------------------- Durbin */
+
+int wrc_durbin_nodes(double sigma, double T, size_t N, double complex *s)
+{
+    if (!(T > 0.0) || !isfinite(sigma)) return WRC_EDOM;
+    for (size_t k = 0; k <= N; k++) s[k] = sigma + I * (WRC_PI * (double)k / T);
+    return WRC_OK;
+}
+
+/* f(t) = (e^{sigma t}/T) [Re F_0/2 + sum_{k=1}^{N} Re(F_k e^{i k pi t/T})]
+ * (the Fourier series of e^{-sigma t} f(t) on (0, 2T); Appendix B corrected).
+ * ws: 2 N + 2 doubles of scratch.  The partial sums are accelerated by the
+ * Levin u-transform (GSL); abserr is its error estimate scaled like f. */
+int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, double t,
+                   double *f, double *abserr, double *ws, size_t nws)
+{
+    if (!(t > 0.0 && t < 2.0 * T) || N < 4) return WRC_EDOM;
+    if (nws < 2 * N + 2) return WRC_ENOMEM;
+    double *terms = ws;
+    terms[0] = 0.5 * creal(Fs[0]);
+    for (size_t k = 1; k <= N; k++)
+        terms[k] = creal(Fs[k] * cexp(I * (WRC_PI * (double)k * t / T)));
+    /* Levin-u on groups of terms: sum pairs to tame the oscillation */
+    double scale = exp(sigma * t) / T;
+    gsl_sum_levin_utrunc_workspace *lw = gsl_sum_levin_utrunc_alloc(N + 1);
+    if (!lw) return WRC_ENOMEM;
+    double sum, err;
+    int st = gsl_sum_levin_utrunc_accel(terms, N + 1, lw, &sum, &err);
+    gsl_sum_levin_utrunc_free(lw);
+    if (st != GSL_SUCCESS) return WRC_EACCURACY;
+    *f = scale * sum;
+    if (abserr) *abserr = scale * err;
+    return WRC_OK;
+}
+
+/* ---------------------------------------------------- QAWF reference */
+
+typedef struct {
+    wrc_lfunc F;
+    void *ctx;
+    double sigma;
+    int failed;
+} qawf_ctx;
+
+static double qawf_re(double w, void *p)
+{
+    qawf_ctx *c = p;
+    double complex s = c->sigma + I * w, out;
+    if (c->F(&s, &out, 1, c->ctx)) {
+        c->failed = 1;
+        return 0.0;
+    }
+    return creal(out);
+}
+
+int wrc_bromwich_qawf(wrc_lfunc F, void *ctx, double sigma, double t, double epsabs,
+                      size_t limit, double *f, double *abserr)
+{
+    if (!(t > 0.0) || !(epsabs > 0.0) || limit < 10) return WRC_EDOM;
+    gsl_integration_workspace *w = gsl_integration_workspace_alloc(limit);
+    gsl_integration_workspace *cw = gsl_integration_workspace_alloc(limit);
+    gsl_integration_qawo_table *tb = gsl_integration_qawo_table_alloc(t, 1.0, GSL_INTEG_COSINE, 25);
+    int status = WRC_ENOMEM;
+    if (w && cw && tb) {
+        qawf_ctx c = {F, ctx, sigma, 0};
+        gsl_function fn = {qawf_re, &c};
+        double r, e;
+        int st = gsl_integration_qawf(&fn, 0.0, epsabs, limit, w, cw, tb, &r, &e);
+        double scale = 2.0 * exp(sigma * t) / WRC_PI;
+        *f = scale * r;
+        if (abserr) *abserr = scale * e;
+        status = c.failed ? WRC_ECALLBACK : (st == GSL_SUCCESS ? WRC_OK : WRC_EACCURACY);
+    }
+    if (tb) gsl_integration_qawo_table_free(tb);
+    if (cw) gsl_integration_workspace_free(cw);
+    if (w) gsl_integration_workspace_free(w);
+    return status;
+}

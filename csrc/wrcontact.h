@@ -1,0 +1,318 @@
+/*
+ * wrcontact.h -- the one public header of the wrcontact C core.
+ *
+ * Dynamic wheel-rail contact force for short rail irregularities, after
+ * M.J.M.M. Steenbergen, "The applicability of lumped wheel models in the
+ * analysis of dynamic wheel-rail contact for short-length rail
+ * irregularities" (equation numbers below are the paper's).
+ *
+ * Conventions
+ *   - SI units throughout; every prototype states the units of its arguments.
+ *   - Vertical displacements positive upwards; the contact force F is
+ *     positive in compression (eq 36: F = k_H (z + w(0,t) - u)).
+ *   - Functions that can fail return an int status (WRC_OK == 0) and write
+ *     results through pointers; pure formulas return their value and leave
+ *     the input check to the caller (the Python bindings check every input).
+ *   - No global mutable state, no allocation in inner loops: callers own all
+ *     arrays.  The core never calls abort(); GSL's error handler must be
+ *     switched off by the host (the Python module does so at import).
+ */
+#ifndef WRCONTACT_H
+#define WRCONTACT_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WRC_PI 3.14159265358979323846
+#define WRC_SQRT2 1.41421356237309504880
+
+/* ------------------------------------------------------------------ */
+/* Status codes (status.c)                                            */
+/* ------------------------------------------------------------------ */
+enum {
+    WRC_OK = 0,
+    WRC_EDOM = 1,      /* an argument is outside its valid range          */
+    WRC_ENOMEM = 2,    /* a buffer is too small or allocation failed       */
+    WRC_EACCURACY = 3, /* the requested tolerance could not be met         */
+    WRC_ENOCONV = 4,   /* an iteration (root, pole) did not converge       */
+    WRC_ESIZE = 5,     /* a size computation would overflow                */
+    WRC_EINTR = 6,     /* interrupted by the host (Ctrl-C)                 */
+    WRC_ECALLBACK = 7  /* a user callback reported failure                 */
+};
+const char *wrc_strerror(int status);
+
+/* ------------------------------------------------------------------ */
+/* Track, wheel and Hertz contact (params.c)                          */
+/* ------------------------------------------------------------------ */
+typedef struct {
+    double EI;   /* rail bending stiffness E*I           [N m^2] */
+    double rhoA; /* rail mass per unit length rho*A      [kg/m]  */
+    double kf;   /* Winkler foundation stiffness         [N/m^2] */
+} wrc_track;
+
+typedef struct {
+    double mw;    /* wheel mass (half the unsprung axle mass) [kg]  */
+    double ksusp; /* primary suspension stiffness per wheel   [N/m] */
+    double kH;    /* linearised Hertz contact stiffness       [N/m] */
+} wrc_wheel;
+
+typedef struct {
+    wrc_track track;
+    wrc_wheel wheel;
+} wrc_system;
+
+/* Returns WRC_OK when all members are finite and > 0 (ksusp may be 0);
+ * otherwise WRC_EDOM and *bad = index of the first bad member
+ * (0 EI, 1 rhoA, 2 kf, 3 mw, 4 ksusp, 5 kH). */
+int wrc_system_check(const wrc_system *sys, int *bad);
+
+double wrc_track_a(double EI, double rhoA);      /* sqrt(EI/rhoA) [m^2/s], eq 37 */
+double wrc_track_b(double EI, double kf);        /* sqrt(kf/EI) [1/m^2], eq 37   */
+double wrc_track_cutoff(double rhoA, double kf); /* sqrt(kf/rhoA) [rad/s]        */
+double wrc_track_beta(double EI, double kf);     /* (kf/(4 EI))^(1/4) [1/m]      */
+/* Static point receptance beta/(2 kf) [m/N]: the s -> 0 limit of eq 44 at x=0. */
+double wrc_track_static_receptance(double EI, double kf);
+
+/* Nonlinear Hertz law F = C_H delta^(3/2): C_H = (2/3) E (R R_rail)^(1/4) /
+ * (1 - nu^2) [N/m^1.5] for equal elastic wheel and rail (E [Pa], nu [-],
+ * R, R_rail [m]); the sphere-on-plane law with the effective radius
+ * sqrt(R R_rail). */
+double wrc_hertz_constant(double E, double nu, double R, double R_rail);
+/* Tangent stiffness of F = C_H delta^(3/2) at the load Q [N]:
+ * k = 1.5 C_H^(2/3) Q^(1/3) [N/m]. */
+double wrc_hertz_linearised(double C_H, double Q);
+/* Eq 53: k_H = cbrt(3 E^2 Q sqrt(R R_rail) / (2 (1-nu^2)^2)) [N/m]; equal to
+ * wrc_hertz_linearised(wrc_hertz_constant(E, nu, R, R_rail), Q). */
+double wrc_hertz_kH(double E, double nu, double Q, double R, double R_rail);
+
+/* ------------------------------------------------------------------ */
+/* Irregularity kinematics (geometry.c)                               */
+/* ------------------------------------------------------------------ */
+/* Step of height u0 [m] climbed at speed v [m/s] by a wheel of radius R [m]. */
+double wrc_step_v0(double v, double u0, double R);       /* eq 2: v sqrt(2 u0/R) [m/s] */
+double wrc_step_v0_exact(double v, double u0, double R); /* v sin(theta) = v sqrt(u0(2R-u0))/R */
+double wrc_step_length(double u0, double R);             /* eq 3 exact: sqrt(u0 (2R-u0)) [m] */
+double wrc_step_length_simple(double u0, double R);      /* eq 3 simplified: sqrt(2 R u0) [m] */
+double wrc_step_tB(double v, double u0, double R);       /* eq 7: sqrt(2 R u0)/v [s] */
+double wrc_step_z(double t, double v, double u0, double R); /* eqs 6-8 [m], t [s] */
+
+/* Multi-linear (ramp, kink, dipped joint) excitation, eqs 10-27.  Fields:
+ * v0 [m/s] initial wheel velocity, u0 [m] fictitious step, tC, tB [s],
+ * alpha, beta [m/s] slopes, d [m] offset, xi [-] factor of eq 24. */
+typedef struct {
+    double v0, u0, tC, tB, alpha, beta, d, xi;
+} wrc_kink;
+
+/* Eq 24: xi(gamma) = 1 - 2 sin(gamma/2)/sin(2 gamma), gamma in (0, pi/2) [rad]. */
+double wrc_kink_xi(double gamma);
+
+/* Regimes of eq 9 and of the restrictions under eq 27. */
+enum {
+    WRC_REGIME_STEP = 1,        /* 0 < u1 <= R (1 - cos gamma): a step of height u1 */
+    WRC_REGIME_MULTILINEAR = 2, /* R (1 - cos gamma) < u1 < R                        */
+    WRC_REGIME_BAD_GAMMA = -1,  /* gamma not in (0, pi/2)                            */
+    WRC_REGIME_BAD_U1 = -2,     /* u1 <= 0 or u1 >= R                                */
+    WRC_REGIME_BAD_R = -3,      /* R not finite and > 0                              */
+    WRC_REGIME_BAD_SMALL = -4   /* small-angle form: u1/R <= gamma^2/2              */
+};
+/* Classify an irregularity of angle gamma [rad], height u1 [m] for a wheel of
+ * radius R [m]; small != 0 applies the small-angle restrictions (eq 27). */
+int wrc_classify(double gamma, double u1, double R, int small);
+
+/* Exact-angle form, eqs 10-25 (v0 = v sin gamma, eq 10).  Returns WRC_EDOM
+ * outside the multi-linear regime of eq 9. */
+int wrc_kink_exact(double v, double gamma, double u1, double R, wrc_kink *k);
+/* Small-angle form, eqs 26-27 (v0 = gamma v).  WRC_EDOM unless
+ * gamma^2/2 < u1/R < 1 and 0 < gamma < pi/2. */
+int wrc_kink_small(double v, double gamma, double u1, double R, wrc_kink *k);
+/* z(t) [m] of eq 11/25/27 for either form, t [s]. */
+double wrc_kink_z(double t, const wrc_kink *k, double u1);
+
+/* ------------------------------------------------------------------ */
+/* Piecewise-linear excitation (excitation.c)                          */
+/*   z(t) = sum_k H(t - tau_k) [ c_k (t - tau_k) + d_k ],  H(0) = 1     */
+/*   Z(s) = sum_k exp(-tau_k s) (c_k / s^2 + d_k / s)                  */
+/* tau [s] >= 0, c [m/s] slope changes, d [m] jumps.                    */
+/* ------------------------------------------------------------------ */
+typedef struct {
+    size_t n;
+    const double *tau;
+    const double *c;
+    const double *d;
+} wrc_excitation;
+
+/* Small owned term list for the paper's cases (at most 4 terms). */
+typedef struct {
+    size_t n;
+    double tau[4], c[4], d[4];
+} wrc_terms4;
+
+void wrc_terms_step(double v, double u0, double R, wrc_terms4 *out);     /* eq 6  */
+void wrc_terms_kink(const wrc_kink *k, double u1, wrc_terms4 *out);       /* eq 11 */
+wrc_excitation wrc_terms_view(const wrc_terms4 *terms);
+
+int wrc_excitation_check(const wrc_excitation *ex);         /* finite, tau >= 0 */
+double wrc_excitation_z(const wrc_excitation *ex, double t); /* [m] */
+/* Z(s) [m s], accurate also for |s tau| << 1 (no cancellation). */
+double complex wrc_excitation_Z(const wrc_excitation *ex, double complex s);
+/* Eq 49 and eq 50 as printed (for checking that they agree with the above). */
+double complex wrc_Z_eq49(double complex s, double v, double u0, double R);
+double complex wrc_Z_eq50(double complex s, double v, double gamma, double u1, double R);
+
+/* ------------------------------------------------------------------ */
+/* Track receptance and the coupled system (track.c), s [1/s]         */
+/* ------------------------------------------------------------------ */
+/* q(s)^(1/4) [m^-1/2], q = s^2/a^2 + b^2, continued analytically from the
+ * decaying branch (Re k0 > |Im k0| for Re s > 0) into Re s < 0 with the cuts
+ * running horizontally to the left of s = +-i w_c (DESIGN.md section 2). */
+double complex wrc_q14(const wrc_track *tr, double complex s);
+/* Point receptance 1/(8 EI k0^3) [m/N], k0 = q^(1/4)/sqrt 2 (eq 44, x = 0). */
+double complex wrc_receptance(const wrc_track *tr, double complex s);
+/* Transfer receptance at distance x [m]: -W(x,s)/F(s) of eq 44 [m/N]. */
+double complex wrc_receptance_x(const wrc_track *tr, double complex s, double x);
+/* d/ds of the point receptance [m s/N]. */
+double complex wrc_receptance_ds(const wrc_track *tr, double complex s);
+
+double complex wrc_wheel_Y(const wrc_wheel *wh, double complex s); /* 1/(m s^2 + k) [m/N] */
+/* Denominator of eq 48: D = 1/k_H + Y + receptance [m/N]. */
+double complex wrc_D(const wrc_system *sys, double complex s);
+/* Dimensionless Dt = (m s^2 + k_susp) D: same zeros as D, no poles. */
+double complex wrc_Dt(const wrc_system *sys, double complex s);
+double complex wrc_Dt_ds(const wrc_system *sys, double complex s); /* d Dt/ds [s] */
+
+/* Eq 48: F(s) [N s] for Z = Z(s) [m s] and initial wheel velocity v0 [m/s]. */
+double complex wrc_F(const wrc_system *sys, double complex s, double complex Z, double v0);
+/* Eq 46: wheel displacement U(s) [m s]. */
+double complex wrc_U(const wrc_system *sys, double complex s, double complex Z, double v0);
+/* Eq 44 at x = 0: rail displacement under the wheel W(0,s) [m s]. */
+double complex wrc_W0(const wrc_system *sys, double complex s, double complex Z, double v0);
+
+/* Base transfer functions used by the time histories.  Every output X(s)
+ * (X = F, U, W0 and the velocities sU, sW0) is
+ *   X(s) = Z(s) A_X(s) + v0 B_X(s),
+ * so that X(t) = sum_k [c_k a_X2(t-tau_k) + d_k a_X1(t-tau_k)] H(t-tau_k)
+ *              + v0 b_X(t)   with a_Xn = L^-1[A_X/s^n], b_X = L^-1[B_X]. */
+enum {
+    WRC_OUT_F = 0,     /* contact force          [N]   */
+    WRC_OUT_U = 1,     /* wheel displacement     [m]   */
+    WRC_OUT_UDOT = 2,  /* wheel velocity         [m/s] */
+    WRC_OUT_W0 = 3,    /* rail displacement      [m]   */
+    WRC_OUT_W0DOT = 4, /* rail velocity          [m/s] */
+    WRC_NOUT = 5
+};
+/* kind: 0 -> A_X(s)/s, 1 -> A_X(s)/s^2, 2 -> B_X(s). */
+double complex wrc_base(const wrc_system *sys, int out, int kind, double complex s);
+
+/* Trapped mode: the root w_t in (sqrt(k_susp/m), w_c) of D(i w) = 0 [rad/s]. */
+int wrc_trapped_mode(const wrc_system *sys, double *wt);
+/* Zeros of the continued Dt in the upper half-plane off the imaginary axis
+ * (the strongly damped contact resonance); at most cap are written to p.
+ * Located from the large-|s| quartic and refined by Newton. */
+int wrc_left_poles(const wrc_system *sys, double complex *p, size_t cap, size_t *n);
+
+/* ------------------------------------------------------------------ */
+/* Rigid foundation closed forms, eqs 28-33 (rigid.c); k_susp ignored  */
+/* as in the paper; w_H = sqrt(k_H/m) [rad/s], t [s].                  */
+/* F follows eq 36 (compression positive): F = k_H (z - u).            */
+/* ------------------------------------------------------------------ */
+double wrc_rigid_impact_u(double t, double mw, double kH, double v0);
+double wrc_rigid_impact_udot(double t, double mw, double kH, double v0);
+double wrc_rigid_impact_F(double t, double mw, double kH, double v0);
+double wrc_rigid_step_u(double t, double mw, double kH, double u0);
+double wrc_rigid_step_udot(double t, double mw, double kH, double u0);
+double wrc_rigid_step_F(double t, double mw, double kH, double u0);
+double wrc_rigid_amp_u_impact(double v, double u0, double R, double mw, double kH); /* eq 29 */
+double wrc_rigid_amp_F_impact(double v, double u0, double R, double mw, double kH); /* eq 30 */
+double wrc_rigid_amp_u_step(double u0);                                             /* eq 32 */
+double wrc_rigid_amp_F_step(double u0, double kH); /* eq 33 corrected: k_H u0 */
+
+/* ------------------------------------------------------------------ */
+/* Inverse Laplace transforms (invert.c)                               */
+/* ------------------------------------------------------------------ */
+/* Vectorised transform: out[i] = F(s[i]), i < n.  Returns 0 on success. */
+typedef int (*wrc_lfunc)(const double complex *s, double complex *out, size_t n, void *ctx);
+
+/* Talbot's contour s = sigma + lambda (th cot th + i nu th), M trapezoid
+ * nodes th_k = k pi/M; f(t) = sum_k Im(W_k F(s_k)) with e^{s t} in W_k. */
+int wrc_talbot_contour(double sigma, double lambda, double nu, double t, int M,
+                       double complex *s, double complex *W);
+/* Fixed Talbot (Abate-Valko 2004) with M nodes at one time t > 0 [s]. */
+/* work: 3 M complex values. */
+int wrc_talbot_fixed(wrc_lfunc F, void *ctx, double t, int M, double complex *work, double *f);
+/* Nodes and weights of fixed Talbot for t: f(t) = sum_k Im(w_k F(s_k)). */
+int wrc_talbot_nodes(double t, int M, double complex *s, double complex *w);
+
+/* Window contour: a Bromwich line Re s = sigma0 for 0 <= Im s <= Omega,
+ * bent left along a ray of angle theta above it, Gauss-Legendre panels.
+ * One node set serves every t in [tmin, tmax].  Singularities must satisfy
+ * Re p <= sigma_max, and those with Re p < 0 must have |Im p| <= omega_max
+ * or lie left of the ray (else add their residues). */
+typedef struct {
+    double tmin, tmax;   /* window [s], 0 < tmin < tmax            */
+    double sigma_max;    /* abscissa of the rightmost singularity [1/s] */
+    double omega_max;    /* highest singularity near the axis [rad/s]   */
+    double theta;        /* ray angle [rad], in (pi/2, pi); 0 -> default */
+    int level;           /* accuracy level 0 (coarse) .. 3 (fine)         */
+} wrc_window_spec;
+
+typedef struct {
+    double sigma0, Omega, theta, vmax;
+    double vert_width; /* panel width on the vertical part [rad/s] */
+    double arm_v1;     /* first arm panel length [1/s]               */
+    int nv, na;        /* Gauss-Legendre points per panel            */
+    size_t nvert, narm, n;
+} wrc_window;
+
+int wrc_window_plan(const wrc_window_spec *spec, wrc_window *w);
+/* Write the n nodes s_k (upper half) and weights W_k such that
+ * f(t) = sum_k Im(W_k F(s_k) e^{s_k t}) for a real f. */
+int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W);
+
+/* f[j] = sum_k Im(A_k exp(s_k t[j])), for t[j] >= 0.  Uses a recurrence on
+ * uniformly spaced stretches of t; no allocation. */
+void wrc_expsum(const double complex *s, const double complex *A, size_t n,
+                const double *t, size_t nt, double *f);
+void wrc_expsum_add(const double complex *s, const double complex *A, size_t n,
+                    const double *t, size_t nt, double *f); /* f[j] += ... */
+
+/* Durbin / Dubner-Abate Fourier series on Re s = sigma with period 2T [s],
+ * N terms, accelerated by the epsilon algorithm (GSL Levin-u).
+ * f(t) for 0 < t < 2T.  work: N+1 complex values of F on the line. */
+int wrc_durbin_nodes(double sigma, double T, size_t N, double complex *s);
+int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, double t,
+                   double *f, double *abserr, double *ws, size_t nws);
+
+/* Reference: f(t) = (2 e^{sigma t}/pi) int_0^inf Re F(sigma + i w) cos(w t) dw
+ * (Appendix B corrected), GSL QAWF.  Slow; for verification. */
+int wrc_bromwich_qawf(wrc_lfunc F, void *ctx, double sigma, double t, double epsabs,
+                      size_t limit, double *f, double *abserr);
+
+/* ------------------------------------------------------------------ */
+/* Time histories (history.c)                                          */
+/* ------------------------------------------------------------------ */
+/* Workspace for histories on [0, tmax] [s] of systems whose rail cut-off
+ * frequency is at most omega_max [rad/s]: the window contour (level 1..3,
+ * see wrc_window_spec) and, with with_err, a coarser one for the error
+ * estimate.  One workspace serves any number of parameter sets in turn
+ * (not concurrently).  Returns NULL on bad arguments or out of memory. */
+typedef struct wrc_history_ws wrc_history_ws;
+wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int with_err);
+void wrc_history_free(wrc_history_ws *ws);
+size_t wrc_history_nodes(const wrc_history_ws *ws); /* F(s) evaluations per history */
+double wrc_history_tmin(const wrc_history_ws *ws);  /* window start [s] */
+
+/* x[j] = X(t[j]) for output `out` (WRC_OUT_*), t sorted ascending, finite and
+ * <= tmax [s] (t < 0 gives 0: causality).  The excitation terms must be
+ * sorted by delay.  err (may be NULL): per-point error estimate, the
+ * difference from the coarser node set (needs with_err). */
+int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitation *ex,
+                    double v0, int out, const double *t, size_t nt, double *x, double *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* WRCONTACT_H */

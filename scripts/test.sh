@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Set up a virtual environment with wrcontact and its test extras, then run the
+# whole test suite (slow tests and the notebooks included).  Exits non-zero on
+# any failure and when no test ran.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/ensure_gsl.sh
+VENV=${VENV:-.venv}
+if [ ! -x "$VENV/bin/python" ]; then
+    python3 -m venv "$VENV"
+fi
+"$VENV/bin/python" -m pip install -q --upgrade pip
+"$VENV/bin/python" -m pip install -q -e ".[test]"
+set +e
+"$VENV/bin/python" -m pytest -q "$@"
+rc=$?
+set -e
+if [ "$rc" = 5 ]; then
+    echo "error: no tests ran" >&2
+    exit 1
+fi
+exit "$rc"

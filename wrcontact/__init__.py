@@ -1,0 +1,24 @@
+"""wrcontact: dynamic wheel-rail contact force for short rail irregularities.
+
+A lumped wheel mass on a linearised Hertz spring and a primary suspension,
+running over a step or a kink (or any piecewise-linear spring-base
+excitation) on an infinite Euler-Bernoulli rail on a Winkler foundation,
+with the transient double-point contact given as an initial wheel velocity
+(Steenbergen, "The applicability of lumped wheel models ...").  The
+Laplace-domain solution (eq 48) is inverted numerically in C.
+
+Quick start::
+
+    import numpy as np, wrcontact as wr
+    t = np.linspace(0, 0.2, 2001)
+    h = wr.contact_force(t, wr.Step(u0=1e-3), speed=22.2)
+    h.F.min()        # about -520 kN: the linear model predicts loss of contact
+"""
+from . import _core
+from .history import OUTPUTS, AccuracyWarning, History, contact_force
+from .inversion import AccuracyError, invert
+from .model import *  # noqa: F401,F403
+from .model import __all__ as _model_all
+
+__version__ = "0.1.0"
+__all__ = ["contact_force", "History", "invert", "AccuracyWarning", "AccuracyError", "OUTPUTS"] + list(_model_all)

@@ -1,0 +1,858 @@
+/*
+ * _core.c -- CPython/NumPy bindings of the wrcontact C core (csrc/).
+ *
+ * Pointwise formulas are NumPy ufuncs built from one generic inner loop that
+ * reads the arguments of each element into a small array of doubles or
+ * complex numbers and calls an adapter; the numerics live in csrc/.  Loops
+ * run without the GIL (NumPy releases it for numeric dtypes).  Invalid
+ * values give NaN in the raw ufuncs; the Python layer (wrcontact/model.py)
+ * validates inputs first and raises ValueError naming the parameter.
+ *
+ * Array functions (histories, sweeps, inverse-transform sums) release the
+ * GIL around the C loops and check for KeyboardInterrupt between blocks.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_20_API_VERSION
+#include <numpy/arrayobject.h>
+#include <numpy/ufuncobject.h>
+
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+
+#include "wrcontact.h"
+
+/* ------------------------------------------------------------------ */
+/* Generic ufunc loop                                                 */
+/* ------------------------------------------------------------------ */
+#define MAXARG 12
+
+typedef union {
+    double d;
+    double complex z;
+    long l;
+} arg_t;
+
+typedef void (*adapter_fn)(const arg_t *in, arg_t *out);
+
+typedef struct {
+    const char *name;
+    adapter_fn fn;
+    const char *types; /* one char per argument, inputs then outputs: d, D, l */
+    int nin, nout;
+    const char *doc;
+} ufunc_def;
+
+static void generic_loop(char **args, npy_intp const *dims, npy_intp const *steps, void *data)
+{
+    const ufunc_def *u = data;
+    arg_t in[MAXARG], out[MAXARG];
+    npy_intp n = dims[0];
+    int nin = u->nin, nout = u->nout;
+    for (npy_intp i = 0; i < n; i++) {
+        for (int a = 0; a < nin; a++) {
+            char *p = args[a] + i * steps[a];
+            switch (u->types[a]) {
+            case 'D': memcpy(&in[a].z, p, sizeof(double complex)); break;
+            case 'l': memcpy(&in[a].l, p, sizeof(long)); break;
+            default: memcpy(&in[a].d, p, sizeof(double)); break;
+            }
+        }
+        u->fn(in, out);
+        for (int a = 0; a < nout; a++) {
+            char *p = args[nin + a] + i * steps[nin + a];
+            switch (u->types[nin + a]) {
+            case 'D': memcpy(p, &out[a].z, sizeof(double complex)); break;
+            case 'l': memcpy(p, &out[a].l, sizeof(long)); break;
+            default: memcpy(p, &out[a].d, sizeof(double)); break;
+            }
+        }
+    }
+}
+
+#define D(i) (in[i].d)
+#define Z(i) (in[i].z)
+
+static void set_system(wrc_system *sys, const arg_t *in, int first)
+{
+    sys->track.EI = in[first].d;
+    sys->track.rhoA = in[first + 1].d;
+    sys->track.kf = in[first + 2].d;
+    sys->wheel.mw = in[first + 3].d;
+    sys->wheel.ksusp = in[first + 4].d;
+    sys->wheel.kH = in[first + 5].d;
+}
+
+static wrc_track track_of(const arg_t *in, int first)
+{
+    wrc_track tr = {in[first].d, in[first + 1].d, in[first + 2].d};
+    return tr;
+}
+
+/* ---- adapters ---- */
+static void a_hertz_kH(const arg_t *in, arg_t *out) { out[0].d = wrc_hertz_kH(D(0), D(1), D(2), D(3), D(4)); }
+static void a_hertz_constant(const arg_t *in, arg_t *out) { out[0].d = wrc_hertz_constant(D(0), D(1), D(2), D(3)); }
+static void a_hertz_linearised(const arg_t *in, arg_t *out) { out[0].d = wrc_hertz_linearised(D(0), D(1)); }
+static void a_track_a(const arg_t *in, arg_t *out) { out[0].d = wrc_track_a(D(0), D(1)); }
+static void a_track_b(const arg_t *in, arg_t *out) { out[0].d = wrc_track_b(D(0), D(1)); }
+static void a_cutoff(const arg_t *in, arg_t *out) { out[0].d = wrc_track_cutoff(D(0), D(1)); }
+static void a_beta(const arg_t *in, arg_t *out) { out[0].d = wrc_track_beta(D(0), D(1)); }
+static void a_static_rec(const arg_t *in, arg_t *out) { out[0].d = wrc_track_static_receptance(D(0), D(1)); }
+
+static void a_step_v0(const arg_t *in, arg_t *out) { out[0].d = wrc_step_v0(D(0), D(1), D(2)); }
+static void a_step_v0_exact(const arg_t *in, arg_t *out) { out[0].d = wrc_step_v0_exact(D(0), D(1), D(2)); }
+static void a_step_length(const arg_t *in, arg_t *out) { out[0].d = wrc_step_length(D(0), D(1)); }
+static void a_step_length_simple(const arg_t *in, arg_t *out) { out[0].d = wrc_step_length_simple(D(0), D(1)); }
+static void a_step_tB(const arg_t *in, arg_t *out) { out[0].d = wrc_step_tB(D(0), D(1), D(2)); }
+static void a_step_z(const arg_t *in, arg_t *out) { out[0].d = wrc_step_z(D(0), D(1), D(2), D(3)); }
+static void a_step_Z(const arg_t *in, arg_t *out)
+{
+    wrc_terms4 tm;
+    wrc_terms_step(D(1), D(2), D(3), &tm);
+    wrc_excitation ex = wrc_terms_view(&tm);
+    out[0].z = wrc_excitation_Z(&ex, Z(0));
+}
+static void a_Z_eq49(const arg_t *in, arg_t *out) { out[0].z = wrc_Z_eq49(Z(0), D(1), D(2), D(3)); }
+static void a_Z_eq50(const arg_t *in, arg_t *out) { out[0].z = wrc_Z_eq50(Z(0), D(1), D(2), D(3), D(4)); }
+
+static void a_kink_xi(const arg_t *in, arg_t *out) { out[0].d = wrc_kink_xi(D(0)); }
+static void a_classify(const arg_t *in, arg_t *out) { out[0].l = wrc_classify(D(0), D(1), D(2), 0); }
+static void a_classify_small(const arg_t *in, arg_t *out) { out[0].l = wrc_classify(D(0), D(1), D(2), 1); }
+
+static void kink_out(int st, const wrc_kink *k, arg_t *out)
+{
+    const double v[7] = {k->v0, k->u0, k->tC, k->tB, k->alpha, k->beta, k->d};
+    for (int i = 0; i < 7; i++) out[i].d = st ? NAN : v[i];
+}
+static void a_kink_exact(const arg_t *in, arg_t *out)
+{
+    wrc_kink k;
+    int st = wrc_kink_exact(D(0), D(1), D(2), D(3), &k);
+    kink_out(st, &k, out);
+}
+static void a_kink_small(const arg_t *in, arg_t *out)
+{
+    wrc_kink k;
+    int st = wrc_kink_small(D(0), D(1), D(2), D(3), &k);
+    kink_out(st, &k, out);
+}
+/* kink z(t) and Z(s): (t|s, v, gamma, u1, R) */
+static void kink_z_any(const arg_t *in, arg_t *out, int small)
+{
+    wrc_kink k;
+    int st = small ? wrc_kink_small(D(1), D(2), D(3), D(4), &k) : wrc_kink_exact(D(1), D(2), D(3), D(4), &k);
+    out[0].d = st ? NAN : wrc_kink_z(D(0), &k, D(3));
+}
+static void a_kink_z_exact(const arg_t *in, arg_t *out) { kink_z_any(in, out, 0); }
+static void a_kink_z_small(const arg_t *in, arg_t *out) { kink_z_any(in, out, 1); }
+static void kink_Z_any(const arg_t *in, arg_t *out, int small)
+{
+    wrc_kink k;
+    int st = small ? wrc_kink_small(D(1), D(2), D(3), D(4), &k) : wrc_kink_exact(D(1), D(2), D(3), D(4), &k);
+    if (st) {
+        out[0].z = NAN;
+        return;
+    }
+    wrc_terms4 tm;
+    wrc_terms_kink(&k, D(3), &tm);
+    wrc_excitation ex = wrc_terms_view(&tm);
+    out[0].z = wrc_excitation_Z(&ex, Z(0));
+}
+static void a_kink_Z_exact(const arg_t *in, arg_t *out) { kink_Z_any(in, out, 0); }
+static void a_kink_Z_small(const arg_t *in, arg_t *out) { kink_Z_any(in, out, 1); }
+
+static void a_q14(const arg_t *in, arg_t *out)
+{
+    wrc_track tr = track_of(in, 1);
+    out[0].z = wrc_q14(&tr, Z(0));
+}
+static void a_receptance(const arg_t *in, arg_t *out)
+{
+    wrc_track tr = track_of(in, 1);
+    out[0].z = wrc_receptance(&tr, Z(0));
+}
+static void a_receptance_x(const arg_t *in, arg_t *out)
+{
+    wrc_track tr = track_of(in, 2);
+    out[0].z = wrc_receptance_x(&tr, Z(0), D(1));
+}
+static void a_D(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    set_system(&sys, in, 1);
+    out[0].z = wrc_D(&sys, Z(0));
+}
+/* (s, Z, v0, system...) */
+static void a_F(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    set_system(&sys, in, 3);
+    out[0].z = wrc_F(&sys, Z(0), Z(1), D(2));
+}
+static void a_U(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    set_system(&sys, in, 3);
+    out[0].z = wrc_U(&sys, Z(0), Z(1), D(2));
+}
+static void a_W0(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    set_system(&sys, in, 3);
+    out[0].z = wrc_W0(&sys, Z(0), Z(1), D(2));
+}
+/* base(s, out, kind, system...) */
+static void a_base(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    set_system(&sys, in, 3);
+    out[0].z = wrc_base(&sys, (int)in[1].l, (int)in[2].l, Z(0));
+}
+static void a_trapped(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    double wt;
+    set_system(&sys, in, 0);
+    int bad;
+    out[0].d = (wrc_system_check(&sys, &bad) || wrc_trapped_mode(&sys, &wt)) ? NAN : wt;
+}
+static void a_left_pole(const arg_t *in, arg_t *out)
+{
+    wrc_system sys;
+    double complex p[4];
+    size_t n = 0;
+    set_system(&sys, in, 0);
+    int bad;
+    int st = wrc_system_check(&sys, &bad);
+    if (!st) st = wrc_left_poles(&sys, p, 4, &n);
+    out[0].z = (st || n == 0) ? NAN : p[0];
+    out[1].l = st ? -1 : (long)n;
+}
+
+static void a_rigid_impact_u(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_impact_u(D(0), D(1), D(2), D(3)); }
+static void a_rigid_impact_udot(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_impact_udot(D(0), D(1), D(2), D(3)); }
+static void a_rigid_impact_F(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_impact_F(D(0), D(1), D(2), D(3)); }
+static void a_rigid_step_u(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_step_u(D(0), D(1), D(2), D(3)); }
+static void a_rigid_step_udot(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_step_udot(D(0), D(1), D(2), D(3)); }
+static void a_rigid_step_F(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_step_F(D(0), D(1), D(2), D(3)); }
+static void a_amp_u_impact(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_amp_u_impact(D(0), D(1), D(2), D(3), D(4)); }
+static void a_amp_F_impact(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_amp_F_impact(D(0), D(1), D(2), D(3), D(4)); }
+static void a_amp_u_step(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_amp_u_step(D(0)); }
+static void a_amp_F_step(const arg_t *in, arg_t *out) { out[0].d = wrc_rigid_amp_F_step(D(0), D(1)); }
+
+#define SYS6 "dddddd"
+static const ufunc_def UFUNCS[] = {
+    {"hertz_kH", a_hertz_kH, "ddddd" "d", 5, 1, "hertz_kH(E, nu, Q, R, R_rail) -> k_H [N/m], eq 53."},
+    {"hertz_constant", a_hertz_constant, "dddd" "d", 4, 1, "hertz_constant(E, nu, R, R_rail) -> C_H [N/m^1.5] of F = C_H delta^1.5."},
+    {"hertz_linearised", a_hertz_linearised, "dd" "d", 2, 1, "hertz_linearised(C_H, Q) -> 1.5 C_H^(2/3) Q^(1/3) [N/m]."},
+    {"track_a", a_track_a, "dd" "d", 2, 1, "track_a(EI, rhoA) -> sqrt(EI/rhoA) [m^2/s], eq 37."},
+    {"track_b", a_track_b, "dd" "d", 2, 1, "track_b(EI, kf) -> sqrt(kf/EI) [1/m^2], eq 37."},
+    {"cutoff", a_cutoff, "dd" "d", 2, 1, "cutoff(rhoA, kf) -> sqrt(kf/rhoA) [rad/s]."},
+    {"track_beta", a_beta, "dd" "d", 2, 1, "track_beta(EI, kf) -> (kf/(4 EI))^(1/4) [1/m]."},
+    {"static_receptance", a_static_rec, "dd" "d", 2, 1, "static_receptance(EI, kf) -> beta/(2 kf) [m/N]."},
+    {"step_v0", a_step_v0, "ddd" "d", 3, 1, "step_v0(v, u0, R) -> v sqrt(2 u0/R) [m/s], eq 2."},
+    {"step_v0_exact", a_step_v0_exact, "ddd" "d", 3, 1, "step_v0_exact(v, u0, R) -> v sqrt(u0 (2R - u0))/R [m/s]."},
+    {"step_length", a_step_length, "dd" "d", 2, 1, "step_length(u0, R) -> sqrt(u0 (2R - u0)) [m], eq 3."},
+    {"step_length_simple", a_step_length_simple, "dd" "d", 2, 1, "step_length_simple(u0, R) -> sqrt(2 R u0) [m], eq 3."},
+    {"step_tB", a_step_tB, "ddd" "d", 3, 1, "step_tB(v, u0, R) -> sqrt(2 R u0)/v [s], eq 7."},
+    {"step_z", a_step_z, "dddd" "d", 4, 1, "step_z(t, v, u0, R) -> z(t) [m], eqs 6-8."},
+    {"step_Z", a_step_Z, "Dddd" "D", 4, 1, "step_Z(s, v, u0, R) -> Z(s) [m s], eq 49 (cancellation-free)."},
+    {"Z_eq49", a_Z_eq49, "Dddd" "D", 4, 1, "Z_eq49(s, v, u0, R): eq 49 as printed."},
+    {"Z_eq50", a_Z_eq50, "Ddddd" "D", 5, 1, "Z_eq50(s, v, gamma, u1, R): eq 50 as printed."},
+    {"kink_xi", a_kink_xi, "d" "d", 1, 1, "kink_xi(gamma) -> xi [-], eq 24."},
+    {"classify", a_classify, "ddd" "l", 3, 1, "classify(gamma, u1, R) -> regime code (eq 9)."},
+    {"classify_small", a_classify_small, "ddd" "l", 3, 1, "classify_small(gamma, u1, R) -> regime code (eq 27)."},
+    {"kink_exact", a_kink_exact, "dddd" "ddddddd", 4, 7, "kink_exact(v, gamma, u1, R) -> (v0, u0, tC, tB, alpha, beta, d), eqs 10-25."},
+    {"kink_small", a_kink_small, "dddd" "ddddddd", 4, 7, "kink_small(v, gamma, u1, R) -> (v0, u0, tC, tB, alpha, beta, d), eqs 26-27."},
+    {"kink_z_exact", a_kink_z_exact, "ddddd" "d", 5, 1, "kink_z_exact(t, v, gamma, u1, R) -> z [m], eq 25."},
+    {"kink_z_small", a_kink_z_small, "ddddd" "d", 5, 1, "kink_z_small(t, v, gamma, u1, R) -> z [m], eq 27."},
+    {"kink_Z_exact", a_kink_Z_exact, "Ddddd" "D", 5, 1, "kink_Z_exact(s, v, gamma, u1, R) -> Z [m s]."},
+    {"kink_Z_small", a_kink_Z_small, "Ddddd" "D", 5, 1, "kink_Z_small(s, v, gamma, u1, R) -> Z [m s], eq 50."},
+    {"q14", a_q14, "Dddd" "D", 4, 1, "q14(s, EI, rhoA, kf) -> continued q^(1/4) [m^-1/2]."},
+    {"receptance", a_receptance, "Dddd" "D", 4, 1, "receptance(s, EI, rhoA, kf) -> 1/(8 EI k0^3) [m/N], eq 44."},
+    {"receptance_x", a_receptance_x, "Ddddd" "D", 5, 1, "receptance_x(s, x, EI, rhoA, kf) -> -W(x,s)/F(s) [m/N], eq 44."},
+    {"D", a_D, "D" SYS6 "D", 7, 1, "D(s, EI, rhoA, kf, mw, ksusp, kH) [m/N], denominator of eq 48."},
+    {"F", a_F, "DDd" SYS6 "D", 9, 1, "F(s, Z, v0, EI, rhoA, kf, mw, ksusp, kH) [N s], eq 48."},
+    {"U", a_U, "DDd" SYS6 "D", 9, 1, "U(s, Z, v0, ...) [m s], eq 46."},
+    {"W0", a_W0, "DDd" SYS6 "D", 9, 1, "W0(s, Z, v0, ...) [m s], eq 44 at x = 0."},
+    {"base", a_base, "Dll" SYS6 "D", 9, 1, "base(s, out, kind, ...): base transfer functions."},
+    {"trapped_mode", a_trapped, SYS6 "d", 6, 1, "trapped_mode(EI, rhoA, kf, mw, ksusp, kH) -> w_t [rad/s]."},
+    {"left_pole", a_left_pole, SYS6 "Dl", 6, 2, "left_pole(...) -> (p, count): contact resonance zero of D."},
+    {"rigid_impact_u", a_rigid_impact_u, "dddd" "d", 4, 1, "rigid_impact_u(t, mw, kH, v0) [m], eq 28."},
+    {"rigid_impact_udot", a_rigid_impact_udot, "dddd" "d", 4, 1, "rigid_impact_udot(t, mw, kH, v0) [m/s]."},
+    {"rigid_impact_F", a_rigid_impact_F, "dddd" "d", 4, 1, "rigid_impact_F(t, mw, kH, v0) [N]."},
+    {"rigid_step_u", a_rigid_step_u, "dddd" "d", 4, 1, "rigid_step_u(t, mw, kH, u0) [m], eq 31."},
+    {"rigid_step_udot", a_rigid_step_udot, "dddd" "d", 4, 1, "rigid_step_udot(t, mw, kH, u0) [m/s]."},
+    {"rigid_step_F", a_rigid_step_F, "dddd" "d", 4, 1, "rigid_step_F(t, mw, kH, u0) [N]."},
+    {"amp_u_impact", a_amp_u_impact, "ddddd" "d", 5, 1, "amp_u_impact(v, u0, R, mw, kH) [m], eq 29."},
+    {"amp_F_impact", a_amp_F_impact, "ddddd" "d", 5, 1, "amp_F_impact(v, u0, R, mw, kH) [N], eq 30."},
+    {"amp_u_step", a_amp_u_step, "d" "d", 1, 1, "amp_u_step(u0) [m], eq 32."},
+    {"amp_F_step", a_amp_F_step, "dd" "d", 2, 1, "amp_F_step(u0, kH) [N], eq 33 corrected."},
+};
+#define NUFUNCS (sizeof UFUNCS / sizeof UFUNCS[0])
+
+static PyUFuncGenericFunction generic_loops[1] = {generic_loop};
+static char ufunc_types[NUFUNCS][MAXARG];
+static void *ufunc_data[NUFUNCS][1];
+
+static int type_code(char c)
+{
+    switch (c) {
+    case 'D': return NPY_CDOUBLE;
+    case 'l': return NPY_LONG;
+    default: return NPY_DOUBLE;
+    }
+}
+
+/* gufuncs for a general piecewise-linear excitation: (),(n),(n),(n)->() */
+static void gu_excitation(char **args, npy_intp const *dims, npy_intp const *steps, void *data)
+{
+    int complex_s = (data != NULL);
+    npy_intp N = dims[0], n = dims[1];
+    double tau[64], c[64], d[64];
+    for (npy_intp i = 0; i < N; i++) {
+        char *x = args[0] + i * steps[0];
+        char *pt = args[1] + i * steps[1], *pc = args[2] + i * steps[2], *pd = args[3] + i * steps[3];
+        char *out = args[4] + i * steps[4];
+        double complex acc = 0.0;
+        /* blocks of 64 terms keep this allocation-free; Z and z are sums */
+        for (npy_intp b = 0; b < n; b += 64) {
+            npy_intp m = (n - b < 64) ? n - b : 64;
+            for (npy_intp k = 0; k < m; k++) {
+                tau[k] = *(double *)(pt + (b + k) * steps[5]);
+                c[k] = *(double *)(pc + (b + k) * steps[6]);
+                d[k] = *(double *)(pd + (b + k) * steps[7]);
+            }
+            wrc_excitation ex = {(size_t)m, tau, c, d};
+            if (complex_s) {
+                double complex s;
+                memcpy(&s, x, sizeof s);
+                acc += wrc_excitation_Z(&ex, s);
+            } else {
+                acc += wrc_excitation_z(&ex, *(double *)x);
+            }
+        }
+        if (complex_s) memcpy(out, &acc, sizeof acc);
+        else *(double *)out = creal(acc);
+    }
+}
+static PyUFuncGenericFunction gu_loops[1] = {gu_excitation};
+static char gu_types_z[5] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+static char gu_types_Z[5] = {NPY_CDOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_CDOUBLE};
+static void *gu_data_z[1] = {NULL};
+static void *gu_data_Z[1] = {(void *)1};
+
+/* ------------------------------------------------------------------ */
+/* Errors                                                             */
+/* ------------------------------------------------------------------ */
+static PyObject *status_error(int st, const char *what)
+{
+    if (st == WRC_ENOMEM) return PyErr_NoMemory();
+    if (st == WRC_EINTR) {
+        if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
+        return NULL;
+    }
+    if (!PyErr_Occurred()) {
+        PyObject *exc = (st == WRC_EDOM || st == WRC_ESIZE) ? PyExc_ValueError : PyExc_RuntimeError;
+        PyErr_Format(exc, "%s: %s", what, wrc_strerror(st));
+    }
+    return NULL;
+}
+
+static PyArrayObject *as_double(PyObject *o, int mindim, int maxdim, const char *name)
+{
+    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY(o, NPY_DOUBLE, mindim, maxdim,
+                                                         NPY_ARRAY_CARRAY_RO | NPY_ARRAY_FORCECAST);
+    if (!a && PyErr_ExceptionMatches(PyExc_ValueError)) {
+        PyErr_Clear();
+        PyErr_Format(PyExc_ValueError, "%s must be a real array with %d to %d dimensions", name, mindim,
+                     maxdim);
+    }
+    return a;
+}
+
+static PyArrayObject *as_complex(PyObject *o, const char *name)
+{
+    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY(o, NPY_CDOUBLE, 1, 1, NPY_ARRAY_CARRAY_RO);
+    if (!a && PyErr_ExceptionMatches(PyExc_ValueError)) {
+        PyErr_Clear();
+        PyErr_Format(PyExc_ValueError, "%s must be a 1-D complex array", name);
+    }
+    return a;
+}
+
+/* ------------------------------------------------------------------ */
+/* Histories                                                          */
+/* ------------------------------------------------------------------ */
+/*
+ * history_batch(t, params, tau, c, d, v0, outs, tmax, omega_max, level, with_err, nthreads)
+ *   t        (nt,) sorted ascending [s]
+ *   params   (N, 6) EI, rhoA, kf, mw, ksusp, kH
+ *   tau,c,d  (N, K) excitation terms, each row sorted by tau
+ *   v0       (N,) [m/s]
+ *   outs     sequence of output codes (WRC_OUT_*)
+ * -> x (N, nouts, nt), err (N, nouts, nt) or None, nodes (int)
+ */
+typedef struct {
+    const double *t, *par, *tau, *c, *d, *v0;
+    const int *outs;
+    int nouts;
+    npy_intp nt, N, K;
+    double tmax, omega_max;
+    int level, with_err;
+    double *x, *err;
+    /* shared progress */
+    volatile int stop; /* read without the lock as a hint; set under it */
+    pthread_mutex_t lock;
+    npy_intp next;
+    int status;
+    npy_intp nodes;
+} batch_t;
+
+#define BATCH_BLOCK 16
+
+static void batch_fail(batch_t *b, int st)
+{
+    pthread_mutex_lock(&b->lock);
+    if (!b->status) b->status = st;
+    b->stop = 1;
+    pthread_mutex_unlock(&b->lock);
+}
+
+/* Take the next block of parameter sets and compute it; 0 when none is left. */
+static int run_block(batch_t *b, wrc_history_ws *ws)
+{
+    pthread_mutex_lock(&b->lock);
+    npy_intp i0 = b->next;
+    int go = !b->stop && i0 < b->N;
+    if (go) b->next += BATCH_BLOCK;
+    pthread_mutex_unlock(&b->lock);
+    if (!go) return 0;
+    npy_intp i1 = (i0 + BATCH_BLOCK < b->N) ? i0 + BATCH_BLOCK : b->N;
+    int st = WRC_OK;
+    for (npy_intp i = i0; i < i1 && !st && !b->stop; i++) {
+        const double *p = b->par + 6 * i;
+        wrc_system sys = {{p[0], p[1], p[2]}, {p[3], p[4], p[5]}};
+        wrc_excitation ex = {(size_t)b->K, b->tau + b->K * i, b->c + b->K * i, b->d + b->K * i};
+        for (int o = 0; o < b->nouts && !st; o++) {
+            double *x = b->x + (i * b->nouts + o) * b->nt;
+            double *e = b->err ? b->err + (i * b->nouts + o) * b->nt : NULL;
+            st = wrc_history_run(ws, &sys, &ex, b->v0[i], b->outs[o], b->t, (size_t)b->nt, x, e);
+        }
+    }
+    if (st) batch_fail(b, st);
+    return !st;
+}
+
+static void *batch_worker(void *arg)
+{
+    batch_t *b = arg;
+    wrc_history_ws *ws = wrc_history_alloc(b->tmax, b->omega_max, b->level, b->with_err);
+    if (!ws) {
+        batch_fail(b, WRC_ENOMEM);
+        return NULL;
+    }
+    while (run_block(b, ws)) {
+    }
+    wrc_history_free(ws);
+    return NULL;
+}
+
+static PyObject *py_history_batch(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *ot, *op, *otau, *oc, *od, *ov0, *oouts;
+    double tmax, omega_max;
+    int level, with_err, nthreads;
+    if (!PyArg_ParseTuple(args, "OOOOOOOddiii", &ot, &op, &otau, &oc, &od, &ov0, &oouts, &tmax, &omega_max,
+                          &level, &with_err, &nthreads))
+        return NULL;
+    PyArrayObject *t = NULL, *par = NULL, *tau = NULL, *c = NULL, *d = NULL, *v0 = NULL, *outs = NULL;
+    PyArrayObject *x = NULL, *err = NULL;
+    PyObject *result = NULL;
+    t = as_double(ot, 1, 1, "t");
+    par = as_double(op, 2, 2, "params");
+    tau = as_double(otau, 2, 2, "tau");
+    c = as_double(oc, 2, 2, "c");
+    d = as_double(od, 2, 2, "d");
+    v0 = as_double(ov0, 1, 1, "v0");
+    outs = (PyArrayObject *)PyArray_FROMANY(oouts, NPY_INT, 1, 1, NPY_ARRAY_CARRAY_RO | NPY_ARRAY_FORCECAST);
+    if (!t || !par || !tau || !c || !d || !v0 || !outs) goto done;
+    npy_intp nt = PyArray_DIM(t, 0), N = PyArray_DIM(par, 0), K = PyArray_DIM(tau, 1);
+    int nouts = (int)PyArray_DIM(outs, 0);
+    if (PyArray_DIM(par, 1) != 6 || PyArray_DIM(tau, 0) != N || PyArray_DIM(c, 0) != N ||
+        PyArray_DIM(d, 0) != N || PyArray_DIM(c, 1) != K || PyArray_DIM(d, 1) != K ||
+        PyArray_DIM(v0, 0) != N) {
+        PyErr_SetString(PyExc_ValueError, "history_batch: inconsistent shapes");
+        goto done;
+    }
+    const int *po = PyArray_DATA(outs);
+    for (int o = 0; o < nouts; o++)
+        if (po[o] < 0 || po[o] >= WRC_NOUT) {
+            PyErr_Format(PyExc_ValueError, "output code %d outside [0, %d)", po[o], WRC_NOUT);
+            goto done;
+        }
+    /* size checks: N * nouts * nt doubles */
+    if (nouts < 1 || (N > 0 && nt > 0 && (npy_intp)(NPY_MAX_INTP / 16) / N / nouts / nt < 1)) {
+        PyErr_SetString(PyExc_MemoryError, "history_batch: result too large");
+        goto done;
+    }
+    npy_intp dims[3] = {N, nouts, nt};
+    x = (PyArrayObject *)PyArray_SimpleNew(3, dims, NPY_DOUBLE);
+    if (!x) goto done;
+    if (with_err) {
+        err = (PyArrayObject *)PyArray_SimpleNew(3, dims, NPY_DOUBLE);
+        if (!err) goto done;
+    }
+    batch_t b;
+    memset(&b, 0, sizeof b);
+    b.t = PyArray_DATA(t); b.par = PyArray_DATA(par); b.tau = PyArray_DATA(tau);
+    b.c = PyArray_DATA(c); b.d = PyArray_DATA(d); b.v0 = PyArray_DATA(v0);
+    b.outs = po; b.nouts = nouts; b.nt = nt; b.N = N; b.K = K;
+    b.tmax = tmax; b.omega_max = omega_max; b.level = level; b.with_err = with_err;
+    b.x = PyArray_DATA(x); b.err = err ? PyArray_DATA(err) : NULL;
+    pthread_mutex_init(&b.lock, NULL);
+    if (nthreads < 1) nthreads = 1;
+    if (nthreads > 64) nthreads = 64;
+    if ((npy_intp)nthreads > (N + BATCH_BLOCK - 1) / BATCH_BLOCK) nthreads = (int)((N + BATCH_BLOCK - 1) / BATCH_BLOCK);
+    if (nthreads < 1) nthreads = 1;
+    pthread_t th[64];
+    int started = 0, interrupted = 0;
+    wrc_history_ws *ws = wrc_history_alloc(b.tmax, b.omega_max, b.level, b.with_err);
+    if (!ws) {
+        pthread_mutex_destroy(&b.lock);
+        PyErr_NoMemory();
+        goto done;
+    }
+    b.nodes = (npy_intp)wrc_history_nodes(ws);
+    Py_BEGIN_ALLOW_THREADS
+    for (int i = 1; i < nthreads; i++) {
+        if (pthread_create(&th[started], NULL, batch_worker, &b) != 0) break;
+        started++;
+    }
+    /* the calling thread works too, a block at a time, and checks for Ctrl-C
+     * between blocks (signal handlers run only in the main thread) */
+    while (run_block(&b, ws)) {
+        Py_BLOCK_THREADS
+        if (PyErr_CheckSignals()) interrupted = 1;
+        Py_UNBLOCK_THREADS
+        if (interrupted) {
+            batch_fail(&b, WRC_EINTR);
+            break;
+        }
+    }
+    for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+    Py_END_ALLOW_THREADS
+    wrc_history_free(ws);
+    pthread_mutex_destroy(&b.lock);
+    if (interrupted) goto done;
+    if (b.status) {
+        status_error(b.status, "history");
+        goto done;
+    }
+    result = Py_BuildValue("OOn", x, err ? (PyObject *)err : Py_None, (Py_ssize_t)b.nodes);
+done:
+    Py_XDECREF(t); Py_XDECREF(par); Py_XDECREF(tau); Py_XDECREF(c); Py_XDECREF(d);
+    Py_XDECREF(v0); Py_XDECREF(outs); Py_XDECREF(x); Py_XDECREF(err);
+    return result;
+}
+
+/* ------------------------------------------------------------------ */
+/* Inverse-transform building blocks for user functions               */
+/* ------------------------------------------------------------------ */
+/* talbot_nodes(t (nt,), M, sigma, nu_omega) -> s (nt, M), W (nt, M):
+ * Talbot contour per time; lambda = 2M/(5t); nu chosen so that the contour
+ * crosses Re s = sigma above omega_max. */
+static PyObject *py_talbot_nodes(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *ot;
+    int M;
+    double sigma, omega_max;
+    if (!PyArg_ParseTuple(args, "Oidd", &ot, &M, &sigma, &omega_max)) return NULL;
+    if (M < 2 || M > 4096) {
+        PyErr_SetString(PyExc_ValueError, "M must be in [2, 4096]");
+        return NULL;
+    }
+    PyArrayObject *t = as_double(ot, 1, 1, "t");
+    if (!t) return NULL;
+    npy_intp nt = PyArray_DIM(t, 0), dims[2] = {nt, M};
+    PyArrayObject *s = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_CDOUBLE);
+    PyArrayObject *W = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_CDOUBLE);
+    int st = (s && W) ? WRC_OK : WRC_ENOMEM;
+    const double *pt = PyArray_DATA(t);
+    for (npy_intp j = 0; j < nt && !st; j++) {
+        double lambda = 2.0 * M / (5.0 * pt[j]);
+        /* Talbot (1979): the contour crosses Re s = sigma at height lambda nu pi/2;
+         * nu > 1 lifts it above singularities up to omega_max. */
+        double nu = fmax(1.0, 1.25 * omega_max / (lambda * 0.5 * WRC_PI));
+        st = wrc_talbot_contour(sigma, lambda, nu, pt[j], M, (double complex *)PyArray_DATA(s) + j * M,
+                                (double complex *)PyArray_DATA(W) + j * M);
+    }
+    Py_DECREF(t);
+    if (st) {
+        Py_XDECREF(s);
+        Py_XDECREF(W);
+        return status_error(st, "talbot_nodes (t must be > 0 and finite)");
+    }
+    PyObject *r = Py_BuildValue("OO", s, W);
+    Py_DECREF(s);
+    Py_DECREF(W);
+    return r;
+}
+
+/* window_nodes(tmin, tmax, sigma_max, omega_max, level, theta) -> s, W */
+static PyObject *py_window_nodes(PyObject *self, PyObject *args)
+{
+    (void)self;
+    wrc_window_spec sp;
+    if (!PyArg_ParseTuple(args, "ddddid", &sp.tmin, &sp.tmax, &sp.sigma_max, &sp.omega_max, &sp.level, &sp.theta))
+        return NULL;
+    wrc_window w;
+    int st = wrc_window_plan(&sp, &w);
+    if (st) return status_error(st, "window plan (0 < tmin < tmax, omega_max >= 0, level 0..3)");
+    npy_intp n = (npy_intp)w.n;
+    PyArrayObject *s = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_CDOUBLE);
+    PyArrayObject *W = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_CDOUBLE);
+    if (!s || !W) {
+        Py_XDECREF(s);
+        Py_XDECREF(W);
+        return NULL;
+    }
+    st = wrc_window_nodes(&w, PyArray_DATA(s), PyArray_DATA(W));
+    if (st) {
+        Py_DECREF(s);
+        Py_DECREF(W);
+        return status_error(st, "window nodes");
+    }
+    PyObject *r = Py_BuildValue("OO", s, W);
+    Py_DECREF(s);
+    Py_DECREF(W);
+    return r;
+}
+
+/* expsum(s (n,), A (n,), t (nt,)) -> f (nt,) = sum_k Im(A_k exp(s_k t_j)) */
+static PyObject *py_expsum(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *os, *oA, *ot;
+    if (!PyArg_ParseTuple(args, "OOO", &os, &oA, &ot)) return NULL;
+    PyArrayObject *s = as_complex(os, "s"), *A = as_complex(oA, "A"), *t = as_double(ot, 1, 1, "t");
+    PyArrayObject *f = NULL;
+    if (!s || !A || !t) goto done;
+    if (PyArray_DIM(s, 0) != PyArray_DIM(A, 0)) {
+        PyErr_SetString(PyExc_ValueError, "s and A must have the same length");
+        goto done;
+    }
+    npy_intp nt = PyArray_DIM(t, 0);
+    f = (PyArrayObject *)PyArray_SimpleNew(1, &nt, NPY_DOUBLE);
+    if (!f) goto done;
+    Py_BEGIN_ALLOW_THREADS
+    wrc_expsum(PyArray_DATA(s), PyArray_DATA(A), (size_t)PyArray_DIM(s, 0), PyArray_DATA(t), (size_t)nt,
+               PyArray_DATA(f));
+    Py_END_ALLOW_THREADS
+done:
+    Py_XDECREF(s); Py_XDECREF(A); Py_XDECREF(t);
+    return (PyObject *)f;
+}
+
+/* durbin_nodes(sigma, T, N) -> s (N+1,) */
+static PyObject *py_durbin_nodes(PyObject *self, PyObject *args)
+{
+    (void)self;
+    double sigma, T;
+    Py_ssize_t N;
+    if (!PyArg_ParseTuple(args, "ddn", &sigma, &T, &N)) return NULL;
+    if (N < 4 || N > 100000000) {
+        PyErr_SetString(PyExc_ValueError, "N must be in [4, 1e8]");
+        return NULL;
+    }
+    npy_intp n = N + 1;
+    PyArrayObject *s = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_CDOUBLE);
+    if (!s) return NULL;
+    int st = wrc_durbin_nodes(sigma, T, (size_t)N, PyArray_DATA(s));
+    if (st) {
+        Py_DECREF(s);
+        return status_error(st, "durbin nodes (T > 0, sigma finite)");
+    }
+    return (PyObject *)s;
+}
+
+/* durbin_sum(Fs (N+1,), sigma, T, t (nt,)) -> f, abserr */
+static PyObject *py_durbin_sum(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *oF, *ot;
+    double sigma, T;
+    if (!PyArg_ParseTuple(args, "OddO", &oF, &sigma, &T, &ot)) return NULL;
+    PyArrayObject *Fs = as_complex(oF, "F values"), *t = as_double(ot, 1, 1, "t");
+    PyArrayObject *f = NULL, *e = NULL;
+    PyObject *r = NULL;
+    double *ws = NULL;
+    if (!Fs || !t) goto done;
+    npy_intp N = PyArray_DIM(Fs, 0) - 1, nt = PyArray_DIM(t, 0);
+    if (N < 4) {
+        PyErr_SetString(PyExc_ValueError, "need at least 5 transform values");
+        goto done;
+    }
+    f = (PyArrayObject *)PyArray_SimpleNew(1, &nt, NPY_DOUBLE);
+    e = (PyArrayObject *)PyArray_SimpleNew(1, &nt, NPY_DOUBLE);
+    ws = PyMem_RawMalloc((size_t)(2 * N + 2) * sizeof(double));
+    if (!f || !e || !ws) {
+        if (!ws) PyErr_NoMemory();
+        goto done;
+    }
+    int st = WRC_OK;
+    const double *pt = PyArray_DATA(t);
+    double *pf = PyArray_DATA(f), *pe = PyArray_DATA(e);
+    Py_BEGIN_ALLOW_THREADS
+    for (npy_intp j = 0; j < nt && !st; j++)
+        st = wrc_durbin_sum(PyArray_DATA(Fs), (size_t)N, sigma, T, pt[j], pf + j, pe + j, ws, (size_t)(2 * N + 2));
+    Py_END_ALLOW_THREADS
+    if (st) {
+        status_error(st, "durbin_sum (0 < t < 2T)");
+        goto done;
+    }
+    r = Py_BuildValue("OO", f, e);
+done:
+    PyMem_RawFree(ws);
+    Py_XDECREF(Fs); Py_XDECREF(t); Py_XDECREF(f); Py_XDECREF(e);
+    return r;
+}
+
+/* qawf(func, sigma, t, epsabs, limit) -> f, abserr   (func: complex -> complex, with the GIL) */
+typedef struct {
+    PyObject *func;
+    int failed;
+} pycb_t;
+
+static int py_lfunc(const double complex *s, double complex *out, size_t n, void *ctx)
+{
+    pycb_t *cb = ctx;
+    for (size_t i = 0; i < n; i++) {
+        PyObject *arg = PyComplex_FromDoubles(creal(s[i]), cimag(s[i]));
+        PyObject *r = arg ? PyObject_CallOneArg(cb->func, arg) : NULL;
+        Py_XDECREF(arg);
+        if (!r) {
+            cb->failed = 1;
+            return 1;
+        }
+        Py_complex z = PyComplex_AsCComplex(r);
+        Py_DECREF(r);
+        if (PyErr_Occurred()) {
+            cb->failed = 1;
+            return 1;
+        }
+        out[i] = z.real + I * z.imag;
+    }
+    return 0;
+}
+
+static PyObject *py_qawf(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *func;
+    double sigma, t, epsabs;
+    Py_ssize_t limit;
+    if (!PyArg_ParseTuple(args, "Odddn", &func, &sigma, &t, &epsabs, &limit)) return NULL;
+    if (!PyCallable_Check(func)) {
+        PyErr_SetString(PyExc_TypeError, "func must be callable");
+        return NULL;
+    }
+    if (limit < 10 || limit > 1000000) {
+        PyErr_SetString(PyExc_ValueError, "limit must be in [10, 1e6]");
+        return NULL;
+    }
+    pycb_t cb = {func, 0};
+    double f = 0, e = 0;
+    int st = wrc_bromwich_qawf(py_lfunc, &cb, sigma, t, epsabs, (size_t)limit, &f, &e);
+    if (cb.failed) return NULL;
+    if (st && st != WRC_EACCURACY) return status_error(st, "qawf (t > 0, epsabs > 0)");
+    return Py_BuildValue("ddi", f, e, st == WRC_OK);
+}
+
+/* poles(params(6)) -> (trapped w_t, tuple of left poles) */
+static PyObject *py_poles(PyObject *self, PyObject *args)
+{
+    (void)self;
+    wrc_system sys;
+    if (!PyArg_ParseTuple(args, "dddddd", &sys.track.EI, &sys.track.rhoA, &sys.track.kf, &sys.wheel.mw,
+                          &sys.wheel.ksusp, &sys.wheel.kH))
+        return NULL;
+    int bad;
+    if (wrc_system_check(&sys, &bad)) {
+        static const char *names[] = {"EI", "rhoA", "kf", "mw", "ksusp", "kH"};
+        PyErr_Format(PyExc_ValueError, "%s must be finite and > 0", names[bad]);
+        return NULL;
+    }
+    double wt;
+    int st = wrc_trapped_mode(&sys, &wt);
+    if (st) return status_error(st, "trapped mode");
+    double complex p[4];
+    size_t n = 0;
+    st = wrc_left_poles(&sys, p, 4, &n);
+    if (st) return status_error(st, "left poles");
+    PyObject *tp = PyTuple_New((Py_ssize_t)n);
+    if (!tp) return NULL;
+    for (size_t i = 0; i < n; i++) PyTuple_SET_ITEM(tp, (Py_ssize_t)i, PyComplex_FromDoubles(creal(p[i]), cimag(p[i])));
+    PyObject *r = Py_BuildValue("dO", wt, tp);
+    Py_DECREF(tp);
+    return r;
+}
+
+static PyMethodDef methods[] = {
+    {"history_batch", py_history_batch, METH_VARARGS, "Time histories for N parameter sets (C, threads)."},
+    {"talbot_nodes", py_talbot_nodes, METH_VARARGS, "Talbot nodes and weights per time."},
+    {"window_nodes", py_window_nodes, METH_VARARGS, "Window-contour nodes and weights."},
+    {"expsum", py_expsum, METH_VARARGS, "f_j = sum_k Im(A_k exp(s_k t_j))."},
+    {"durbin_nodes", py_durbin_nodes, METH_VARARGS, "Durbin nodes sigma + i k pi / T."},
+    {"durbin_sum", py_durbin_sum, METH_VARARGS, "Durbin series with Levin-u acceleration."},
+    {"qawf", py_qawf, METH_VARARGS, "Bromwich integral in cosine form by GSL QAWF."},
+    {"poles", py_poles, METH_VARARGS, "Trapped mode and left-half-plane poles."},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef moddef = {PyModuleDef_HEAD_INIT, "_core", "wrcontact C core bindings.", -1, methods,
+                                    NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__core(void)
+{
+    import_array();
+    import_umath();
+    /* GSL must never abort() the interpreter: every status is checked. */
+    gsl_set_error_handler_off();
+    PyObject *m = PyModule_Create(&moddef);
+    if (!m) return NULL;
+    for (size_t i = 0; i < NUFUNCS; i++) {
+        const ufunc_def *u = &UFUNCS[i];
+        for (int a = 0; a < u->nin + u->nout; a++) ufunc_types[i][a] = (char)type_code(u->types[a]);
+        ufunc_data[i][0] = (void *)u;
+        PyObject *f = PyUFunc_FromFuncAndData(generic_loops, ufunc_data[i], ufunc_types[i], 1, u->nin, u->nout,
+                                              PyUFunc_None, u->name, u->doc, 0);
+        if (!f || PyModule_AddObject(m, u->name, f) < 0) {
+            Py_XDECREF(f);
+            Py_DECREF(m);
+            return NULL;
+        }
+    }
+    PyObject *g1 = PyUFunc_FromFuncAndDataAndSignature(gu_loops, gu_data_z, gu_types_z, 1, 4, 1, PyUFunc_None,
+                                                       "excitation_z",
+                                                       "excitation_z(t, tau, c, d) -> z [m] of sum_k H(t-tau_k)(c_k (t-tau_k) + d_k).",
+                                                       0, "(),(n),(n),(n)->()");
+    PyObject *g2 = PyUFunc_FromFuncAndDataAndSignature(gu_loops, gu_data_Z, gu_types_Z, 1, 4, 1, PyUFunc_None,
+                                                       "excitation_Z",
+                                                       "excitation_Z(s, tau, c, d) -> Z(s) [m s] of the same excitation.",
+                                                       0, "(),(n),(n),(n)->()");
+    if (!g1 || !g2 || PyModule_AddObject(m, "excitation_z", g1) < 0 || PyModule_AddObject(m, "excitation_Z", g2) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    PyModule_AddIntConstant(m, "OUT_F", WRC_OUT_F);
+    PyModule_AddIntConstant(m, "OUT_U", WRC_OUT_U);
+    PyModule_AddIntConstant(m, "OUT_UDOT", WRC_OUT_UDOT);
+    PyModule_AddIntConstant(m, "OUT_W0", WRC_OUT_W0);
+    PyModule_AddIntConstant(m, "OUT_W0DOT", WRC_OUT_W0DOT);
+    return m;
+}

@@ -1,0 +1,110 @@
+"""Input validation shared by the public functions.
+
+Every public function checks its inputs here before calling the C core, so a
+bad value raises a ``ValueError`` (or ``TypeError`` for a wrong type) that
+names the parameter and its valid range instead of returning NaN.
+"""
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+__all__ = ["real", "complex_", "positive", "nonnegative", "in_range", "times"]
+
+
+def _as_array(name, x, kind):
+    if isinstance(x, (str, bytes)) or x is None:
+        raise TypeError(f"{name} must be a number or an array of numbers, not {type(x).__name__}")
+    try:
+        a = np.asarray(x)
+    except Exception as exc:  # ragged lists and the like
+        raise TypeError(f"{name} must be a number or an array of numbers: {exc}") from None
+    if a.dtype == object or a.dtype.kind not in "biufc":
+        raise TypeError(f"{name} must be numeric, got dtype {a.dtype}")
+    if kind == "real":
+        if a.dtype.kind == "c":
+            raise TypeError(f"{name} must be real, got a complex value")
+        a = a.astype(np.float64, copy=False)
+    else:
+        a = a.astype(np.complex128, copy=False)
+    if a.size == 0:
+        raise ValueError(f"{name} is empty")
+    return a
+
+
+def real(name, x):
+    """``x`` as a float64 array; finite, non-empty."""
+    a = _as_array(name, x, "real")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite (got {_first_bad(a, ~np.isfinite(a))})")
+    return a
+
+
+def complex_(name, x):
+    a = _as_array(name, x, "complex")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite (got {_first_bad(a, ~np.isfinite(a))})")
+    return a
+
+
+def _first_bad(a, mask):
+    v = a[mask].ravel()
+    return v[0] if v.size else "?"
+
+
+def positive(name, x, unit=""):
+    a = real(name, x)
+    if not np.all(a > 0):
+        raise ValueError(f"{name} must be > 0{_u(unit)} (got {_first_bad(a, ~(a > 0))})")
+    return a
+
+
+def nonnegative(name, x, unit=""):
+    a = real(name, x)
+    if not np.all(a >= 0):
+        raise ValueError(f"{name} must be >= 0{_u(unit)} (got {_first_bad(a, ~(a >= 0))})")
+    return a
+
+
+def in_range(name, x, lo, hi, lo_open=True, hi_open=True, unit="", what=None):
+    """Check lo < x < hi (or <= per the flags); ``lo``/``hi`` may be arrays."""
+    a = real(name, x)
+    lo_ok = (a > lo) if lo_open else (a >= lo)
+    hi_ok = (a < hi) if hi_open else (a <= hi)
+    ok = np.broadcast_to(lo_ok & hi_ok, np.broadcast(a, lo, hi).shape)
+    if not np.all(ok):
+        lb = "(" if lo_open else "["
+        rb = ")" if hi_open else "]"
+        rng = what or f"{lb}{_fmt(lo)}, {_fmt(hi)}{rb}"
+        bad = np.broadcast_to(a, ok.shape)[~ok].ravel()[0]
+        raise ValueError(f"{name} must be in {rng}{_u(unit)} (got {bad})")
+    return a
+
+
+def times(name, t):
+    """Times [s]: finite, >= 0 (the wheel reaches the irregularity at t = 0)."""
+    a = real(name, t)
+    if not np.all(a >= 0):
+        raise ValueError(
+            f"{name} must be >= 0 s: t = 0 is the moment the wheel reaches the irregularity and the "
+            f"response is zero before it (got {_first_bad(a, ~(a >= 0))})"
+        )
+    return a
+
+
+def integer(name, x, lo, hi):
+    if isinstance(x, bool) or not isinstance(x, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(x).__name__}")
+    if not lo <= x <= hi:
+        raise ValueError(f"{name} must be in [{lo}, {hi}] (got {x})")
+    return int(x)
+
+
+def _fmt(v):
+    v = np.asarray(v)
+    return f"{float(v):g}" if v.ndim == 0 else "per-element bound"
+
+
+def _u(unit):
+    return f" {unit}" if unit else ""

@@ -1,0 +1,198 @@
+"""Time histories of the contact force and of the wheel and rail motion.
+
+``contact_force(t, irregularity, ...)`` inverts eqs 44-48 entirely in C: the
+excitation is a sum of delayed ramps (shift theorem), each inverted on one
+window contour shared by every time point and every parameter set of a sweep.
+"""
+from __future__ import annotations
+
+import os
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _core
+from . import _validate as V
+from .model import Kink, PiecewiseLinear, Step, Track, Wheel
+
+__all__ = ["contact_force", "History", "AccuracyWarning", "OUTPUTS"]
+
+OUTPUTS = {"F": _core.OUT_F, "u": _core.OUT_U, "u_dot": _core.OUT_UDOT, "w0": _core.OUT_W0,
+           "w0_dot": _core.OUT_W0DOT}
+_UNITS = {"F": "N", "u": "m", "u_dot": "m/s", "w0": "m", "w0_dot": "m/s"}
+
+
+class AccuracyWarning(UserWarning):
+    """The error estimate of an inverse transform exceeds the requested tolerance."""
+
+
+@dataclass
+class History:
+    """Result of ``contact_force``.
+
+    Attributes (arrays of shape ``params_shape + t.shape``):
+      F [N]        dynamic contact force (compression positive; static load not included)
+      u [m]        wheel displacement (upwards), u_dot [m/s] its velocity
+      w0 [m]       rail displacement under the wheel, w0_dot [m/s] its velocity
+      error        dict: per-output error estimate, same shapes (None if not requested)
+      t [s], v0 [m/s] impact velocity per parameter set, static_load_included (False),
+      nodes        F(s) evaluations per history (contour nodes), contact ("single"/"double").
+    Only the requested outputs are computed; the others are None.
+    """
+
+    t: np.ndarray
+    F: np.ndarray | None
+    u: np.ndarray | None
+    u_dot: np.ndarray | None
+    w0: np.ndarray | None
+    w0_dot: np.ndarray | None
+    error: dict | None
+    v0: np.ndarray
+    contact: str
+    nodes: int
+    static_load_included: bool = False
+
+    def max_error(self, name="F"):
+        """Largest error estimate of an output [its unit]."""
+        if self.error is None:
+            raise ValueError("no error estimate: call contact_force(..., error=True)")
+        return float(np.max(self.error[name]))
+
+    def with_static(self, Q):
+        """F plus the static wheel load Q [N] (the linear model superposes it)."""
+        return self.F + np.asarray(Q)[..., None] if np.ndim(Q) else self.F + Q
+
+
+def _default_threads():
+    n = os.cpu_count() or 1
+    return max(1, min(n, 64))
+
+
+def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, contact="double",
+                  outputs=("F", "u", "u_dot", "w0", "w0_dot"), error=False, tol=1e-9,
+                  level=2, threads=None, method="auto"):
+    """Contact force and wheel/rail motion after a wheel meets a rail irregularity.
+
+    Parameters
+    ----------
+    t : array_like [s]
+        Times >= 0, any shape; t = 0 is the moment the wheel reaches the irregularity
+        (position A of Figs. 4 and 6).
+    irregularity : Step, Kink or PiecewiseLinear
+        Default: the paper's step, Step(u0=1e-3).
+    speed : float or array [m/s]
+        Train speed v (default 22.2 m/s, 80 km/h).
+    track, wheel : Track, Wheel
+        Default: Table 1.  Fields may be arrays.
+    contact : "double" or "single"
+        "double": transient double-point contact, the wheel starts with the impact velocity
+        of eq 2 / eq 26 (eq 10 for the exact form); "single": continuous single-point
+        contact, v0 = 0 (Fig. 16).  For PiecewiseLinear its own v0 is used with "double".
+    outputs : names among "F", "u", "u_dot", "w0", "w0_dot".
+    error : bool
+        Also return an error estimate per point (difference from a coarser contour).
+    tol : float
+        With error=True, warn (AccuracyWarning) where the estimate exceeds tol * max|F|.
+    level : 1..3
+        Contour refinement (2: about 1e-11 of the peak for the paper's cases).
+    threads : int
+        Threads for sweeps (default: all cores).
+    method : "auto"
+        The window contour with Talbot for times just after a delay.
+
+    Speed, the irregularity's parameters and the track and wheel fields broadcast against
+    each other; the result arrays have shape ``params_shape + t.shape``.
+
+    Returns
+    -------
+    History
+    """
+    if method not in ("auto", "window"):
+        raise ValueError(f"method must be 'auto' or 'window' for built-in histories (got {method!r}); "
+                         "use wrcontact.invert for Talbot, Durbin or QAWF")
+    if contact not in ("double", "single"):
+        raise ValueError(f"contact must be 'double' or 'single' (got {contact!r})")
+    irregularity = Step() if irregularity is None else irregularity
+    if not isinstance(irregularity, (Step, Kink, PiecewiseLinear)):
+        raise TypeError("irregularity must be a Step, Kink or PiecewiseLinear")
+    track = Track() if track is None else track
+    wheel = Wheel() if wheel is None else wheel
+    if isinstance(outputs, str):
+        outputs = (outputs,)
+    for o in outputs:
+        if o not in OUTPUTS:
+            raise ValueError(f"unknown output {o!r}; choose from {sorted(OUTPUTS)}")
+    if not outputs:
+        raise ValueError("outputs must name at least one quantity")
+    level = V.integer("level", level, 1, 3)
+    threads = _default_threads() if threads is None else V.integer("threads", threads, 1, 64)
+    V.positive("tol", tol)
+
+    t = V.times("t", t)
+    v = V.positive("speed", speed, "m/s")
+    R = np.asarray(wheel.R, float)
+    irregularity.check(R)
+
+    tau, c, d = irregularity.terms(v, R)
+    v0 = irregularity.v0(v, R) if contact == "double" else np.zeros(np.shape(tau)[:-1])
+    sysp = (track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH)
+    shape = np.broadcast_shapes(np.shape(tau)[:-1], np.shape(v0), *[np.shape(p) for p in sysp])
+    K = np.shape(tau)[-1]
+    N = int(np.prod(shape, dtype=np.int64)) if shape else 1
+    nt = t.size
+    if N * nt * len(outputs) > 2 ** 31:
+        raise MemoryError(f"result would hold {N * nt * len(outputs):.3g} values; split the sweep")
+    params = np.stack([np.broadcast_to(np.asarray(p, float), shape).ravel() for p in sysp], -1)
+    tau = np.broadcast_to(tau, shape + (K,)).reshape(N, K)
+    c = np.broadcast_to(c, shape + (K,)).reshape(N, K)
+    d = np.broadcast_to(d, shape + (K,)).reshape(N, K)
+    v0 = np.broadcast_to(v0, shape).reshape(N)
+    # terms sorted by delay for the C engine
+    order = np.argsort(tau, axis=1, kind="stable")
+    tau = np.take_along_axis(tau, order, 1)
+    c = np.take_along_axis(c, order, 1)
+    d = np.take_along_axis(d, order, 1)
+
+    tf = t.ravel()
+    tord = np.argsort(tf, kind="stable")
+    ts = np.ascontiguousarray(tf[tord])
+    tmax = float(ts[-1])
+    omega_max = float(np.max(np.sqrt(params[:, 2] / params[:, 1])))
+    codes = [OUTPUTS[o] for o in outputs]
+    if tmax <= 0.0:
+        x = np.zeros((N, len(codes), nt))
+        err = np.zeros_like(x) if error else None
+        x[:] = _initial_values(params, tau, c, d, v0, codes, ts)
+        nodes = 0
+    else:
+        x, err, nodes = _core.history_batch(ts, params, tau, c, d, v0, codes, tmax, omega_max, level,
+                                            int(bool(error)), threads)
+    inv = np.empty_like(tord)
+    inv[tord] = np.arange(nt)
+    res = {}
+    errs = {} if error else None
+    for i, name in enumerate(outputs):
+        res[name] = x[:, i, inv].reshape(shape + t.shape)
+        if error:
+            errs[name] = err[:, i, inv].reshape(shape + t.shape)
+    if error and "F" in res:
+        peak = np.max(np.abs(res["F"]))
+        worst = np.max(errs["F"])
+        if peak > 0 and worst > tol * peak:
+            warnings.warn(f"contact-force error estimate {worst:.3g} N exceeds tol * peak = {tol * peak:.3g} N",
+                          AccuracyWarning, stacklevel=2)
+    return History(t=t, F=res.get("F"), u=res.get("u"), u_dot=res.get("u_dot"), w0=res.get("w0"),
+                   w0_dot=res.get("w0_dot"), error=errs, v0=v0.reshape(shape), contact=contact,
+                   nodes=int(nodes))
+
+
+def _initial_values(params, tau, c, d, v0, codes, ts):
+    """All times are 0: the initial-value theorem (F(0+) = kH z-jump, u'(0+) = v0)."""
+    out = np.zeros((params.shape[0], len(codes), ts.size))
+    for i, code in enumerate(codes):
+        if code == _core.OUT_F:
+            out[:, i, :] = (params[:, 5] * np.where(tau == 0, d, 0).sum(1))[:, None]
+        elif code == _core.OUT_UDOT:
+            out[:, i, :] = v0[:, None]
+    return out

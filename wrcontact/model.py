@@ -1,0 +1,642 @@
+"""The model in the user's words: track, wheel and irregularities, and every
+formula of the paper as a validated NumPy ufunc call.
+
+Equation numbers refer to Steenbergen, "The applicability of lumped wheel
+models in the analysis of dynamic wheel-rail contact for short-length rail
+irregularities".  SI units throughout.  All functions broadcast their
+arguments like NumPy ufuncs, accept ``out=`` where they wrap a single ufunc,
+and return NumPy scalars for scalar input.  Invalid input raises
+``ValueError`` naming the parameter and its range (the raw ufuncs in
+``wrcontact._core`` return NaN instead, and do no checking).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import _core
+from . import _validate as V
+
+__all__ = [
+    "Track", "Wheel", "Step", "Kink", "PiecewiseLinear",
+    "hertz_stiffness", "hertz_constant", "hertz_linearised",
+    "track_a", "track_b", "cutoff_frequency", "track_beta", "static_receptance",
+    "step_v0", "step_v0_exact", "step_length", "step_tB", "step_z", "step_Z",
+    "kink_xi", "classify", "kink_params", "kink_z", "kink_Z", "Z_eq49", "Z_eq50",
+    "excitation_z", "excitation_Z",
+    "receptance", "receptance_x", "rail_root", "D", "transfer_F", "transfer_U", "transfer_W0",
+    "trapped_mode", "contact_resonance",
+    "rigid_impact", "rigid_step", "rigid_amplitudes",
+    "REGIME_STEP", "REGIME_MULTILINEAR",
+]
+
+REGIME_STEP = 1
+REGIME_MULTILINEAR = 2
+_REGIME_TEXT = {
+    1: "step model (0 < u1 <= R(1 - cos gamma), eq 9): a step of height u1",
+    2: "multi-linear model (R(1 - cos gamma) < u1 < R, eq 9)",
+    -1: "outside both: gamma must be in (0, pi/2)",
+    -2: "outside both: u1 must be in (0, R)",
+    -3: "outside both: R must be finite and > 0",
+    -4: "outside the small-angle form: u1/R must exceed gamma^2/2 (eq 27)",
+}
+
+
+# ----------------------------------------------------------------- objects
+@dataclass(frozen=True)
+class Track:
+    """Infinite Euler-Bernoulli rail on a Winkler foundation (eq 34).
+
+    Defaults: the paper's Table 1 (UIC54 rail).  Fields may be arrays; they
+    broadcast in sweeps.
+
+    E [Pa], I [m^4], rho [kg/m^3], A [m^2], kf [N/m^2].
+    """
+
+    E: float = 2.1e11
+    I: float = 2346e-8
+    rho: float = 7850.0
+    A: float = 6930e-6
+    kf: float = 48e6
+
+    def __post_init__(self):
+        for name in ("E", "I", "rho", "A", "kf"):
+            V.positive(f"Track.{name}", getattr(self, name))
+
+    @property
+    def EI(self):
+        """Bending stiffness E I [N m^2]."""
+        return np.multiply(self.E, self.I)
+
+    @property
+    def rhoA(self):
+        """Mass per unit length rho A [kg/m]."""
+        return np.multiply(self.rho, self.A)
+
+    @property
+    def cutoff(self):
+        """Cut-off frequency sqrt(kf/rhoA) [rad/s] (section 8: about 940 rad/s)."""
+        return cutoff_frequency(self.rhoA, self.kf)
+
+    @property
+    def beta(self):
+        """(kf/(4 EI))^(1/4) [1/m]."""
+        return track_beta(self.EI, self.kf)
+
+    def receptance(self, s, x=0.0):
+        """Rail receptance -W(x,s)/F(s) [m/N] at distance x [m] (eq 44)."""
+        if np.all(np.asarray(x) == 0):
+            return receptance(s, self.EI, self.rhoA, self.kf)
+        return receptance_x(s, x, self.EI, self.rhoA, self.kf)
+
+
+@dataclass(frozen=True)
+class Wheel:
+    """Lumped wheel mass on a primary suspension and a linearised Hertz spring.
+
+    Defaults: Table 1 (locomotive).  mass [kg] (half the unsprung axle mass),
+    ksusp [N/m], R wheel radius [m], Q static wheel load [N], E [Pa], nu [-],
+    R_rail railhead radius [m].  kH [N/m] is eq 53 unless given explicitly.
+    """
+
+    mass: float = 2000.0
+    ksusp: float = 2.25e6
+    R: float = 0.46
+    Q: float = 112.5e3
+    E: float = 2.1e11
+    nu: float = 0.3
+    R_rail: float = 0.3
+    kH_override: float | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        V.positive("Wheel.mass", self.mass, "kg")
+        V.nonnegative("Wheel.ksusp", self.ksusp, "N/m")
+        V.positive("Wheel.R", self.R, "m")
+        V.positive("Wheel.Q", self.Q, "N")
+        V.positive("Wheel.E", self.E, "Pa")
+        V.in_range("Wheel.nu", self.nu, -1.0, 0.5, lo_open=True, hi_open=True)
+        V.positive("Wheel.R_rail", self.R_rail, "m")
+        if self.kH_override is not None:
+            V.positive("Wheel.kH", self.kH_override, "N/m")
+
+    @property
+    def kH(self):
+        """Linearised Hertz stiffness [N/m] (eq 53; about 1.49e9 N/m for Table 1)."""
+        if self.kH_override is not None:
+            return np.asarray(self.kH_override, dtype=float)
+        return hertz_stiffness(self.E, self.nu, self.Q, self.R, self.R_rail)
+
+    def with_kH(self, kH):
+        """A copy with the Hertz stiffness set explicitly [N/m]."""
+        return replace(self, kH_override=kH)
+
+
+@dataclass(frozen=True)
+class Step:
+    """Upward step of height u0 [m] in the rail surface (section 4.1, eqs 2-8).
+
+    With transient double-point contact the wheel gets the impact velocity of
+    eq 2, v0 = v sqrt(2 u0/R); the spring base then rises linearly (chord of
+    the circle segment) over t_B = sqrt(2 R u0)/v (eq 7).
+    """
+
+    u0: float = 1e-3
+
+    def terms(self, v, R):
+        """Delayed-term form (tau [s], c [m/s], d [m]) arrays of shape (..., 2)."""
+        u0 = np.asarray(self.u0, float)
+        tB = step_tB(v, u0, R)
+        c = u0 / tB
+        z = np.zeros_like(c)
+        return (np.stack([z, tB], -1), np.stack([c, -c], -1), np.stack([z, z], -1))
+
+    def v0(self, v, R):
+        """Impact velocity [m/s], eq 2."""
+        return step_v0(v, self.u0, R)
+
+    def check(self, R):
+        V.in_range("u0", self.u0, 0.0, R, unit="m", what="(0, R) (a step must be lower than the wheel radius)")
+
+    def end_time(self, v, R):
+        return step_tB(v, self.u0, R)
+
+
+@dataclass(frozen=True)
+class Kink:
+    """Multi-linear rail geometry (ramp / kink / dipped joint), section 4.2.
+
+    gamma [rad] relative angle, u1 [m] total height.  form="small" uses the
+    small-angle eqs 26-27 (the paper's section 8 case); form="exact" the
+    exact-angle eqs 10-25 (eq 19 corrected).  An irregularity in the step
+    regime of eq 9 (u1 <= R(1-cos gamma)) is rejected: use Step(u0=u1).
+    """
+
+    gamma: float = 0.01
+    u1: float = 2.5e-3
+    form: str = "small"
+
+    def __post_init__(self):
+        if self.form not in ("small", "exact"):
+            raise ValueError(f"Kink.form must be 'small' or 'exact' (got {self.form!r})")
+
+    def params(self, v, R):
+        return kink_params(v, self.gamma, self.u1, R, form=self.form)
+
+    def terms(self, v, R):
+        p = self.params(v, R)
+        z = np.zeros_like(p["tC"])
+        tau = np.stack([z, p["tC"], p["tB"]], -1)
+        c = np.stack([p["alpha"], p["beta"] - p["alpha"], -p["beta"]], -1)
+        return tau, c, np.zeros_like(c)
+
+    def v0(self, v, R):
+        return self.params(v, R)["v0"]
+
+    def check(self, R):
+        classify(self.gamma, self.u1, R, form=self.form, require_multilinear=True)
+
+    def end_time(self, v, R):
+        return self.params(v, R)["tB"]
+
+
+@dataclass(frozen=True)
+class PiecewiseLinear:
+    """A general spring-base excitation z(t) = sum_k H(t - tau_k)(c_k (t - tau_k) + d_k).
+
+    tau [s] (>= 0), c [m/s] slope changes, d [m] jumps; v0 [m/s] the impact
+    velocity (0: continuous single-point contact).  ``from_breakpoints``
+    builds it from a polyline (t_k, z_k).
+    """
+
+    tau: tuple
+    c: tuple
+    d: tuple
+    v0_value: float = 0.0
+
+    def __post_init__(self):
+        tau = V.nonnegative("tau", self.tau, "s")
+        c = V.real("c", self.c)
+        d = V.real("d", self.d)
+        if not (tau.ndim == 1 and tau.shape == c.shape == d.shape):
+            raise ValueError("tau, c and d must be 1-D arrays of the same length")
+        V.real("v0", self.v0_value)
+
+    @classmethod
+    def from_breakpoints(cls, t, z, v0=0.0):
+        """Polyline through (t_k [s], z_k [m]) starting at t_0 >= 0, constant after the last point."""
+        t = V.nonnegative("t", t, "s")
+        z = V.real("z", z)
+        if t.ndim != 1 or t.shape != z.shape or t.size < 2:
+            raise ValueError("t and z must be 1-D of equal length >= 2")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("breakpoint times t must be strictly increasing")
+        slopes = np.diff(z) / np.diff(t)
+        slopes = np.concatenate([slopes, [0.0]])
+        c = np.diff(np.concatenate([[0.0], slopes]))
+        d = np.zeros_like(c)
+        d[0] = z[0]
+        return cls(tuple(t), tuple(c), tuple(d), v0)
+
+    def terms(self, v, R):
+        shape = np.broadcast(np.asarray(v), np.asarray(R)).shape
+        tau = np.broadcast_to(np.asarray(self.tau, float), shape + (len(self.tau),))
+        c = np.broadcast_to(np.asarray(self.c, float), tau.shape)
+        d = np.broadcast_to(np.asarray(self.d, float), tau.shape)
+        return tau, c, d
+
+    def v0(self, v, R):
+        return np.broadcast_to(np.asarray(self.v0_value, float), np.broadcast(np.asarray(v), np.asarray(R)).shape)
+
+    def check(self, R):
+        pass
+
+    def end_time(self, v, R):
+        return np.max(self.tau)
+
+
+# ------------------------------------------------------- Hertz and track
+def hertz_stiffness(E=2.1e11, nu=0.3, Q=112.5e3, R=0.46, R_rail=0.3, out=None):
+    """Linearised Hertz stiffness k_H [N/m], eq 53.
+
+    k_H = cbrt(3 E^2 Q sqrt(R R_rail) / (2 (1 - nu^2)^2)); E [Pa], nu [-],
+    Q [N], R, R_rail [m].  Equals the tangent of F = C_H delta^1.5 at F = Q
+    (``hertz_linearised(hertz_constant(...), Q)``).  Eq 54 rounds the
+    Table 1 coefficient 2.967e22 to 3e22.
+    """
+    V.positive("E", E, "Pa")
+    V.in_range("nu", nu, -1.0, 0.5)
+    V.positive("Q", Q, "N")
+    V.positive("R", R, "m")
+    V.positive("R_rail", R_rail, "m")
+    return _core.hertz_kH(E, nu, Q, R, R_rail, out=out)
+
+
+def hertz_constant(E=2.1e11, nu=0.3, R=0.46, R_rail=0.3, out=None):
+    """C_H [N/m^1.5] of the nonlinear Hertz law F = C_H delta^(3/2):
+    (2/3) E (R R_rail)^(1/4) / (1 - nu^2) (equal materials, effective radius sqrt(R R_rail))."""
+    V.positive("E", E, "Pa")
+    V.in_range("nu", nu, -1.0, 0.5)
+    V.positive("R", R, "m")
+    V.positive("R_rail", R_rail, "m")
+    return _core.hertz_constant(E, nu, R, R_rail, out=out)
+
+
+def hertz_linearised(C_H, Q, out=None):
+    """Tangent stiffness [N/m] of F = C_H delta^1.5 at the load Q [N]: 1.5 C_H^(2/3) Q^(1/3)."""
+    V.positive("C_H", C_H, "N/m^1.5")
+    V.positive("Q", Q, "N")
+    return _core.hertz_linearised(C_H, Q, out=out)
+
+
+def track_a(EI, rhoA, out=None):
+    """a = sqrt(EI/rhoA) [m^2/s] (eq 37)."""
+    V.positive("EI", EI, "N m^2")
+    V.positive("rhoA", rhoA, "kg/m")
+    return _core.track_a(EI, rhoA, out=out)
+
+
+def track_b(EI, kf, out=None):
+    """b = sqrt(kf/EI) [1/m^2] (eq 37)."""
+    V.positive("EI", EI, "N m^2")
+    V.positive("kf", kf, "N/m^2")
+    return _core.track_b(EI, kf, out=out)
+
+
+def cutoff_frequency(rhoA, kf, out=None):
+    """Rail cut-off frequency w_c = sqrt(kf/rhoA) [rad/s] (about 940 rad/s for Table 1)."""
+    V.positive("rhoA", rhoA, "kg/m")
+    V.positive("kf", kf, "N/m^2")
+    return _core.cutoff(rhoA, kf, out=out)
+
+
+def track_beta(EI, kf, out=None):
+    """beta = (kf/(4 EI))^(1/4) [1/m]."""
+    V.positive("EI", EI, "N m^2")
+    V.positive("kf", kf, "N/m^2")
+    return _core.track_beta(EI, kf, out=out)
+
+
+def static_receptance(EI, kf, out=None):
+    """Static point receptance beta/(2 kf) [m/N], the s -> 0 limit of eq 44."""
+    V.positive("EI", EI, "N m^2")
+    V.positive("kf", kf, "N/m^2")
+    return _core.static_receptance(EI, kf, out=out)
+
+
+# ----------------------------------------------------------- kinematics
+def _step_checks(v, u0, R):
+    V.positive("v", v, "m/s")
+    V.positive("R", R, "m")
+    V.in_range("u0", u0, 0.0, R, unit="m", what="(0, R)")
+
+
+def step_v0(v, u0, R, out=None):
+    """Impact velocity after the double-point contact at a step [m/s], eq 2: v sqrt(2 u0/R).
+
+    v train speed [m/s], u0 step height [m] (0 < u0 < R), R wheel radius [m].
+    The paper's form; ``step_v0_exact`` is v sin(theta) = v sqrt(u0 (2R - u0))/R.
+    """
+    _step_checks(v, u0, R)
+    return _core.step_v0(v, u0, R, out=out)
+
+
+def step_v0_exact(v, u0, R, out=None):
+    """v sin(theta) with cos(theta) = (R - u0)/R [m/s] (the exact value behind eq 2)."""
+    _step_checks(v, u0, R)
+    return _core.step_v0_exact(v, u0, R, out=out)
+
+
+def step_length(u0, R, simplified=False, out=None):
+    """Horizontal length a [m] of the wheel-centre arc at a step, eq 3:
+    sqrt(u0 (2R - u0)), or sqrt(2 R u0) with ``simplified=True``."""
+    V.positive("R", R, "m")
+    V.in_range("u0", u0, 0.0, R, unit="m", what="(0, R)")
+    f = _core.step_length_simple if simplified else _core.step_length
+    return f(u0, R, out=out)
+
+
+def step_tB(v, u0, R, out=None):
+    """Duration t_B = sqrt(2 R u0)/v [s] of the spring-base rise at a step, eq 7."""
+    _step_checks(v, u0, R)
+    return _core.step_tB(v, u0, R, out=out)
+
+
+def step_z(t, v, u0, R, out=None):
+    """Spring-base displacement z(t) [m] for the step, eqs 6-8 (0 for t < 0)."""
+    V.real("t", t)
+    _step_checks(v, u0, R)
+    return _core.step_z(t, v, u0, R, out=out)
+
+
+def step_Z(s, v, u0, R, out=None):
+    """Laplace transform Z(s) [m s] of the step excitation (eq 49), evaluated
+    without cancellation for small |s t_B|; s [1/s] complex."""
+    V.complex_("s", s)
+    _step_checks(v, u0, R)
+    return _core.step_Z(s, v, u0, R, out=out)
+
+
+def Z_eq49(s, v, u0, R, out=None):
+    """Eq 49 exactly as printed (for comparison; loses digits for |s t_B| << 1)."""
+    V.complex_("s", s)
+    _step_checks(v, u0, R)
+    return _core.Z_eq49(s, v, u0, R, out=out)
+
+
+def kink_xi(gamma, out=None):
+    """xi(gamma) = 1 - 2 sin(gamma/2)/sin(2 gamma) [-], eq 24; -> 1/2 as gamma -> 0."""
+    V.in_range("gamma", gamma, 0.0, np.pi / 2, unit="rad")
+    return _core.kink_xi(gamma, out=out)
+
+
+def classify(gamma, u1, R, form="exact", require_multilinear=False):
+    """Regime of an irregularity of angle gamma [rad] and height u1 [m] for a
+    wheel of radius R [m] (eq 9; with form="small" also the restriction
+    gamma^2/2 < u1/R < 1 under eq 27).
+
+    Returns an int array: REGIME_STEP (1), REGIME_MULTILINEAR (2) or a
+    negative code for "outside both".  ``classify_text(code)`` says why.
+    With ``require_multilinear`` a ValueError names the first violation.
+    """
+    g = V.real("gamma", gamma)
+    u = V.real("u1", u1)
+    r = V.real("R", R)
+    f = {"exact": _core.classify, "small": _core.classify_small}[_form(form)]
+    code = f(g, u, r)
+    if require_multilinear and np.any(code != REGIME_MULTILINEAR):
+        bad = int(np.ravel(code[code != REGIME_MULTILINEAR] if np.ndim(code) else code)[0])
+        if bad == -1:
+            V.in_range("gamma", gamma, 0.0, np.pi / 2, unit="rad")
+        if bad == -2:
+            V.in_range("u1", u1, 0.0, R, unit="m", what="(0, R)")
+        if bad == -3:
+            V.positive("R", R, "m")
+        if bad == REGIME_STEP:
+            raise ValueError(
+                "u1 must exceed R (1 - cos gamma) for the multi-linear model (eq 9); "
+                "this irregularity is a step of height u1: use Step(u0=u1)"
+            )
+        raise ValueError(f"u1/R must be in (gamma^2/2, 1) for the small-angle form (eq 27): {_REGIME_TEXT[bad]}")
+    return code
+
+
+def classify_text(code):
+    """Human-readable meaning of a ``classify`` code."""
+    return _REGIME_TEXT[int(code)]
+
+
+def _form(form):
+    if form not in ("small", "exact"):
+        raise ValueError(f"form must be 'small' or 'exact' (got {form!r})")
+    return form
+
+
+def kink_params(v, gamma, u1, R, form="small"):
+    """Kinematics of the multi-linear geometry.
+
+    form="exact": eqs 10-25 (v0 = v sin gamma, u0 = R(1 - cos gamma), t_C, t_B,
+    alpha = sin(2 gamma) v/2, beta = sin(gamma/2) v, d = (u1 - u0) xi).
+    form="small": eqs 26-27 (v0 = gamma v, u0 = gamma^2 R/2, alpha = gamma v,
+    beta = gamma v/2, d = (u1 - u0)/2).
+
+    Returns a dict of arrays: v0 [m/s], u0 [m], tC [s], tB [s], alpha [m/s],
+    beta [m/s], d [m].
+    """
+    V.positive("v", v, "m/s")
+    classify(gamma, u1, R, form=form, require_multilinear=True)
+    f = _core.kink_small if _form(form) == "small" else _core.kink_exact
+    vals = f(v, gamma, u1, R)
+    return dict(zip(("v0", "u0", "tC", "tB", "alpha", "beta", "d"), vals))
+
+
+def kink_z(t, v, gamma, u1, R, form="small", out=None):
+    """Spring-base displacement z(t) [m] of the multi-linear geometry, eq 25 (exact) or 27 (small)."""
+    V.real("t", t)
+    kink_params(v, gamma, u1, R, form)
+    f = _core.kink_z_small if form == "small" else _core.kink_z_exact
+    return f(t, v, gamma, u1, R, out=out)
+
+
+def kink_Z(s, v, gamma, u1, R, form="small", out=None):
+    """Z(s) [m s] of the multi-linear excitation (eq 50 for form="small"), cancellation-free."""
+    V.complex_("s", s)
+    kink_params(v, gamma, u1, R, form)
+    f = _core.kink_Z_small if form == "small" else _core.kink_Z_exact
+    return f(s, v, gamma, u1, R, out=out)
+
+
+def Z_eq50(s, v, gamma, u1, R, out=None):
+    """Eq 50 exactly as printed (small-angle kink)."""
+    V.complex_("s", s)
+    kink_params(v, gamma, u1, R, "small")
+    return _core.Z_eq50(s, v, gamma, u1, R, out=out)
+
+
+def _terms(tau, c, d):
+    tau = V.nonnegative("tau", tau, "s")
+    c = V.real("c", c)
+    d = V.real("d", d)
+    if tau.ndim < 1:
+        raise ValueError("tau, c, d must have a last (term) axis")
+    return tau, c, d
+
+
+def excitation_z(t, tau, c, d, out=None):
+    """z(t) [m] = sum_k H(t - tau_k) (c_k (t - tau_k) + d_k) for delays tau [s] >= 0,
+    slope changes c [m/s] and jumps d [m] along the last axis (a gufunc)."""
+    V.real("t", t)
+    tau, c, d = _terms(tau, c, d)
+    return _core.excitation_z(t, tau, c, d, out=out)
+
+
+def excitation_Z(s, tau, c, d, out=None):
+    """Z(s) [m s] = sum_k exp(-tau_k s) (c_k/s^2 + d_k/s), cancellation-free (a gufunc)."""
+    s = V.complex_("s", s)
+    if np.any(s == 0):
+        raise ValueError("s must be nonzero (Z has a pole at s = 0)")
+    tau, c, d = _terms(tau, c, d)
+    return _core.excitation_Z(s, tau, c, d, out=out)
+
+
+# ----------------------------------------------------- track and system
+def _track_checks(EI, rhoA, kf):
+    V.positive("EI", EI, "N m^2")
+    V.positive("rhoA", rhoA, "kg/m")
+    V.positive("kf", kf, "N/m^2")
+
+
+def _system_checks(EI, rhoA, kf, mw, ksusp, kH):
+    _track_checks(EI, rhoA, kf)
+    V.positive("mw", mw, "kg")
+    V.nonnegative("ksusp", ksusp, "N/m")
+    V.positive("kH", kH, "N/m")
+
+
+def rail_root(s, EI, rhoA, kf, out=None):
+    """q(s)^(1/4) [m^-1/2], q = s^2/a^2 + b^2, on the decaying branch and its analytic
+    continuation into Re s < 0 (cuts horizontal, left of s = +-i w_c).  k0 = q^(1/4)/sqrt(2)."""
+    V.complex_("s", s)
+    _track_checks(EI, rhoA, kf)
+    return _core.q14(s, EI, rhoA, kf, out=out)
+
+
+def receptance(s, EI, rhoA, kf, out=None):
+    """Rail point receptance 1/(8 EI k0^3) [m/N] (eq 44 at x = 0), s [1/s] complex.
+
+    Static limit beta/(2 kf).  Continued analytically into Re s < 0."""
+    V.complex_("s", s)
+    _track_checks(EI, rhoA, kf)
+    return _core.receptance(s, EI, rhoA, kf, out=out)
+
+
+def receptance_x(s, x, EI, rhoA, kf, out=None):
+    """Transfer receptance -W(x,s)/F(s) [m/N] at distance x [m] from the load (eq 44)."""
+    V.complex_("s", s)
+    V.real("x", x)
+    _track_checks(EI, rhoA, kf)
+    return _core.receptance_x(s, x, EI, rhoA, kf, out=out)
+
+
+def _sys_args(track, wheel):
+    return (track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH)
+
+
+def D(s, track=None, wheel=None, out=None):
+    """Denominator of eq 48, D(s) = 1/k_H + 1/(m s^2 + k_susp) + 1/(8 EI k0^3) [m/N]."""
+    track = track or Track()
+    wheel = wheel or Wheel()
+    V.complex_("s", s)
+    return _core.D(s, *_sys_args(track, wheel), out=out)
+
+
+def transfer_F(s, Z, v0=0.0, track=None, wheel=None, out=None):
+    """Contact force F(s) [N s] of eq 48 for the excitation transform Z [m s] and the
+    initial wheel velocity v0 [m/s] (0: continuous single-point contact)."""
+    track = track or Track()
+    wheel = wheel or Wheel()
+    V.complex_("s", s)
+    V.complex_("Z", Z)
+    V.real("v0", v0)
+    return _core.F(s, Z, v0, *_sys_args(track, wheel), out=out)
+
+
+def transfer_U(s, Z, v0=0.0, track=None, wheel=None, out=None):
+    """Wheel displacement U(s) [m s] of eq 46."""
+    track = track or Track()
+    wheel = wheel or Wheel()
+    V.complex_("s", s)
+    V.complex_("Z", Z)
+    V.real("v0", v0)
+    return _core.U(s, Z, v0, *_sys_args(track, wheel), out=out)
+
+
+def transfer_W0(s, Z, v0=0.0, track=None, wheel=None, out=None):
+    """Rail displacement under the wheel W(0,s) [m s] of eq 44."""
+    track = track or Track()
+    wheel = wheel or Wheel()
+    V.complex_("s", s)
+    V.complex_("Z", Z)
+    V.real("v0", v0)
+    return _core.W0(s, Z, v0, *_sys_args(track, wheel), out=out)
+
+
+def trapped_mode(track=None, wheel=None):
+    """Trapped-mode frequency w_t [rad/s]: the root of D(i w) = 0 below the cut-off
+    (section 8 estimates 190 rad/s).  Broadcasts over array-valued parameters."""
+    track = track or Track()
+    wheel = wheel or Wheel()
+    return _core.trapped_mode(*_sys_args(track, wheel))
+
+
+def contact_resonance(track=None, wheel=None):
+    """The strongly damped contact-resonance pole p [1/s] (upper half-plane) of the
+    analytically continued transfer function (near -3330 + 6003i for Table 1)."""
+    track = track or Track()
+    wheel = wheel or Wheel()
+    p, n = _core.left_pole(*_sys_args(track, wheel))
+    return p
+
+
+# ------------------------------------------------------- rigid track
+def rigid_impact(t, v0, mass=2000.0, kH=None):
+    """Wheel on a linear Hertz spring on a rigid rail after an impact (eq 28).
+
+    Returns (u [m], u' [m/s], F [N]) with u = (v0/w_H) sin(w_H t), w_H = sqrt(kH/m),
+    and F = -kH u (eq 36 sign: compression positive; the spring is in tension after
+    the upward impact; amplitude eq 30)."""
+    kH = Wheel().kH if kH is None else kH
+    V.real("t", t)
+    V.real("v0", v0)
+    V.positive("mass", mass, "kg")
+    V.positive("kH", kH, "N/m")
+    return (_core.rigid_impact_u(t, mass, kH, v0), _core.rigid_impact_udot(t, mass, kH, v0),
+            _core.rigid_impact_F(t, mass, kH, v0))
+
+
+def rigid_step(t, u0, mass=2000.0, kH=None):
+    """Spring-base step u0 [m] on a rigid rail (eq 31): (u, u', F) with
+    u = u0 (1 - cos w_H t) (amplitude 2 u0, eq 32) and F = kH u0 cos(w_H t)
+    (amplitude kH u0: eq 33's 2 kH u0 is an erratum)."""
+    kH = Wheel().kH if kH is None else kH
+    V.real("t", t)
+    V.real("u0", u0)
+    V.positive("mass", mass, "kg")
+    V.positive("kH", kH, "N/m")
+    return (_core.rigid_step_u(t, mass, kH, u0), _core.rigid_step_udot(t, mass, kH, u0),
+            _core.rigid_step_F(t, mass, kH, u0))
+
+
+def rigid_amplitudes(v, u0, R=0.46, mass=2000.0, kH=None):
+    """Amplitudes of eqs 29, 30, 32, 33 (33 corrected) as a dict [m, N]."""
+    kH = Wheel().kH if kH is None else kH
+    _step_checks(v, u0, R)
+    V.positive("mass", mass, "kg")
+    V.positive("kH", kH, "N/m")
+    return {
+        "u_impact": _core.amp_u_impact(v, u0, R, mass, kH),
+        "F_impact": _core.amp_F_impact(v, u0, R, mass, kH),
+        "u_step": _core.amp_u_step(u0),
+        "F_step": _core.amp_F_step(u0, kH),
+        "F_step_as_printed": 2.0 * _core.amp_F_step(u0, kH),
+    }
