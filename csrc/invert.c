@@ -66,20 +66,61 @@ int wrc_talbot_fixed(wrc_lfunc F, void *ctx, double t, int M, double complex *wo
 
 /* ---------------------------------------------------------- window contour */
 
-/* Gauss-Legendre nodes/weights on [-1, 1] from GSL's fixed table. */
+/* Gauss-Legendre nodes/weights on [-1, 1].  GSL's glfixed tables are exact
+ * only for the tabulated orders; for other n its on-the-fly rule gave weights
+ * wrong by ~4e-10 relative at n = 121 (seen as 2e-8 errors in histories), so
+ * the rule is computed here: Newton on the three-term recurrence from
+ * Tricomi's initial guesses, weights 2/((1 - x^2) P_n'(x)^2); accurate to a
+ * few ulps for n <= 512 (tests/test_invert.py checks sum w = 2 and moments). */
 static int gl_rule(int n, double *x, double *w)
 {
-    gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)n);
-    if (!tb) return WRC_ENOMEM;
-    for (int i = 0; i < n; i++)
-        gsl_integration_glfixed_point(-1.0, 1.0, (size_t)i, x + i, w + i, tb);
-    gsl_integration_glfixed_table_free(tb);
+    if (n < 1 || n > 512) return WRC_EDOM;
+    for (int i = 0; i < (n + 1) / 2; i++) {
+        double z = cos(WRC_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
+        for (int it = 0; it < 100; it++) {
+            double p0 = 1.0, p1 = z;
+            for (int k = 2; k <= n; k++) {
+                double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            if (n == 1) p0 = 1.0, p1 = z;
+            dp = n * (z * p1 - p0) / (z * z - 1.0);
+            double dz = p1 / dp;
+            z -= dz;
+            if (fabs(dz) < 1e-16) {
+                /* one more evaluation of the derivative at the converged node */
+                p0 = 1.0, p1 = z;
+                for (int k = 2; k <= n; k++) {
+                    double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = n * (z * p1 - p0) / (z * z - 1.0);
+                break;
+            }
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        w[i] = w[n - 1 - i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+    if (n % 2 == 1) x[n / 2] = 0.0;
     return WRC_OK;
 }
 
-/* Level table: Gauss-Legendre points per panel (vertical, arm). */
-static const int level_nv[4] = {16, 24, 32, 40};
-static const int level_na[4] = {12, 16, 24, 32};
+/* Accuracy levels.  Vertical segment: panels of width at most 30 d
+ * (d = 9/tmax) with n = ceil(cv P + nv0) Gauss-Legendre points, P = panel
+ * width * tmax (the phase e^{i w t} turns through at tmax).  Arm: panels
+ * [0, v1], [v1, 8 v1], [8 v1, 64 v1], ... with na points, up to vmax where
+ * e^{Re s t} < e^{-vfac} for t >= tmin.  Tuned on the model's base functions
+ * over [1e-4, 0.2] s (benchmarks/window_tuning.py): level 2 reaches about
+ * 5e-11 of max|f| with 240 nodes, level 1 2e-9 with 196, level 3 3e-11. */
+static const double level_cv[4] = {0.30, 0.34, 0.42, 0.50};
+static const double level_nv0[4] = {10.0, 16.0, 26.0, 34.0};
+static const int level_na[4] = {16, 20, 24, 32};
+static const double level_vfac[4] = {28.0, 30.0, 32.0, 40.0};
+#define ARM_RATIO 8.0
+#define WRC_GLMAX 512
 
 int wrc_window_plan(const wrc_window_spec *sp, wrc_window *w)
 {
@@ -90,21 +131,23 @@ int wrc_window_plan(const wrc_window_spec *sp, wrc_window *w)
     double theta = (sp->theta == 0.0) ? 160.0 * WRC_PI / 180.0 : sp->theta;
     if (!(theta > 0.5 * WRC_PI && theta < WRC_PI)) return WRC_EDOM;
     /* Distance of the Bromwich segment from the singularities: sigma0 tmax = 9
-     * keeps the growth e^{sigma0 t} of rounding errors below 1e4 while panels
-     * of width 5 d resolve the poles on the axis. */
+     * keeps the growth e^{sigma0 t} of rounding errors near 1e4. */
     double d = 9.0 / sp->tmax;
     w->sigma0 = sp->sigma_max + d;
-    w->Omega = sp->omega_max + 8.0 * d;
+    w->Omega = sp->omega_max + 4.0 * d;
     w->theta = theta;
-    w->vert_width = 5.0 * d;
-    w->arm_v1 = 4.5 * d;
-    w->vmax = 45.0 / (fabs(cos(theta)) * sp->tmin);
-    w->nv = level_nv[sp->level];
+    double npv = ceil(w->Omega / (30.0 * d));
+    if (npv > 1e5) return WRC_ESIZE; /* omega_max tmax beyond any sensible use */
+    w->vert_width = w->Omega / npv;
+    double nv = ceil(level_cv[sp->level] * w->vert_width * sp->tmax + level_nv0[sp->level]);
+    if (nv > WRC_GLMAX) nv = WRC_GLMAX;
+    w->nv = (int)nv;
     w->na = level_na[sp->level];
-    size_t npv = (size_t)ceil(w->Omega / w->vert_width);
+    w->arm_v1 = 4.5 * d;
+    w->vmax = level_vfac[sp->level] / (fabs(cos(theta)) * sp->tmin);
     size_t npa = 1;
-    for (double b = w->arm_v1; b < w->vmax; b *= 2.0) npa++;
-    w->nvert = npv * (size_t)w->nv;
+    for (double b = w->arm_v1; b < w->vmax; b *= ARM_RATIO) npa++;
+    w->nvert = (size_t)npv * (size_t)w->nv;
     w->narm = npa * (size_t)w->na;
     w->n = w->nvert + w->narm;
     return WRC_OK;
@@ -112,13 +155,13 @@ int wrc_window_plan(const wrc_window_spec *sp, wrc_window *w)
 
 int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W)
 {
-    double x[64], g[64];
+    double x[WRC_GLMAX], g[WRC_GLMAX];
     size_t npv = w->nvert / (size_t)w->nv, k = 0;
     int st = gl_rule(w->nv, x, g);
     if (st) return st;
     /* vertical: s = sigma0 + i y, ds = i dy, f = (1/pi) Im int F e^{st} ds */
     for (size_t p = 0; p < npv; p++) {
-        double a = w->Omega * p / npv, b = w->Omega * (p + 1) / npv;
+        double a = w->vert_width * (double)p, b = w->vert_width * (double)(p + 1);
         for (int i = 0; i < w->nv; i++, k++) {
             double y = 0.5 * (a + b) + 0.5 * (b - a) * x[i];
             s[k] = w->sigma0 + I * y;
@@ -136,7 +179,7 @@ int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W)
             W[k] = e * (0.5 * (b - a) * g[i]) / WRC_PI;
         }
         a = b;
-        b *= 2.0;
+        b *= ARM_RATIO;
     }
     return WRC_OK;
 }
