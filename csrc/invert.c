@@ -187,7 +187,11 @@ int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W)
 /* ------------------------------------------------------ exponential sums */
 
 #define WRC_CHUNK 64
-#define WRC_RESEED 32
+#define WRC_RESEED 128
+/* Terms below WRC_DROP * max_k |A_k| are dropped (they cannot change the sum
+ * in double precision); this also keeps the arithmetic out of the slow
+ * subnormal range and skips the far, fast-decaying contour nodes. */
+#define WRC_DROP 1e-18
 
 static int is_uniform(const double *t, size_t nt, double *dt)
 {
@@ -201,84 +205,123 @@ static int is_uniform(const double *t, size_t nt, double *dt)
     return 1;
 }
 
+/* The hot loop: m terms (m a multiple of WRC_LANES, zero-padded) advanced over
+ * `len` uniform steps, f[j] += sum_i Im(A_i E_i), E_i <- E_i r_i.  WRC_LANES
+ * independent partial sums break the dependence chain of the reduction and
+ * vectorise without reassociation, so every build and ISA gives bit-identical
+ * sums.  Compiled for AVX2 and for the baseline ISA, chosen at run time (no
+ * -march=native in the build). */
+#define WRC_LANES 16
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(WRC_NO_CLONES)
+__attribute__((target_clones("arch=haswell", "default")))
+#endif
+static void advance(size_t m, size_t len, const double *restrict ar, const double *restrict ai,
+                    const double *restrict rr, const double *restrict ri, double *restrict er,
+                    double *restrict ei, double *restrict f)
+{
+    for (size_t j = 0; j < len; j++) {
+        double acc[WRC_LANES] = {0.0};
+        for (size_t i0 = 0; i0 < m; i0 += WRC_LANES) {
+            for (size_t l = 0; l < WRC_LANES; l++) {
+                size_t i = i0 + l;
+                double xr = er[i], xi = ei[i];
+                acc[l] += ar[i] * xi + ai[i] * xr;
+                er[i] = xr * rr[i] - xi * ri[i];
+                ei[i] = xr * ri[i] + xi * rr[i];
+            }
+        }
+        double sum = 0.0;
+        for (size_t l = 0; l < WRC_LANES; l++) sum += acc[l];
+        f[j] += sum;
+    }
+}
+
 /* f[j] += sum_k Im(A_k e^{s_k t_j}).  On a uniform grid e^{s t} is advanced by
- * one complex multiplication per step and re-seeded every WRC_RESEED steps,
- * so the recurrence error stays below ~1e-14 relative.  Terms below
- * e^{-575} (1e-250) relative to their weight are dropped: this keeps the
- * arithmetic out of the slow subnormal range and skips the underflowing
- * exponentials of far contour nodes altogether. */
-#define WRC_LOGTINY (-575.0)
+ * one complex multiplication per step and re-seeded with cexp every
+ * WRC_RESEED steps (recurrence error below ~3e-14 relative). */
 static void expsum_add(const double complex *s, const double complex *A, size_t n,
                        const double *t, size_t nt, double *f)
 {
+    double amax = 0.0;
+    for (size_t k = 0; k < n; k++) amax = fmax(amax, cabs(A[k]));
+    if (!(amax > 0.0) || nt == 0) return;
+    double floor_ = WRC_DROP * amax;
     double h;
     if (!is_uniform(t, nt, &h)) {
         for (size_t j = 0; j < nt; j++) {
             double acc = 0.0;
             for (size_t k = 0; k < n; k++) {
+                double a = cabs(A[k]);
                 double complex x = s[k] * t[j];
-                if (creal(x) > WRC_LOGTINY) acc += cimag(A[k] * cexp(x));
+                if (a > 0.0 && creal(x) > log(floor_ / a)) acc += cimag(A[k] * cexp(x));
             }
             f[j] += acc;
         }
         return;
     }
-    /* nodes decaying faster than e^{-1} per step: scalar recurrence until
-     * negligible (a few steps each) */
-    size_t nslow = n;
+    /* nodes decaying faster than e^{-1} per step: scalar recurrence until negligible */
     for (size_t k = 0; k < n; k++) {
         if (!(creal(s[k]) * h < -1.0)) continue;
-        if (nslow == n) nslow = k;
-        double complex r = cexp(s[k] * h), e;
-        double x0 = creal(s[k]) * t[0];
-        if (x0 < WRC_LOGTINY) continue;
-        e = cexp(s[k] * t[0]);
-        for (size_t j = 0; j < nt && cabs(e) > 1e-250; j++) {
-            f[j] += cimag(A[k] * e);
+        double a = cabs(A[k]);
+        if (!(a > 0.0) || creal(s[k]) * t[0] < log(floor_ / a)) continue;
+        double complex r = cexp(s[k] * h), e = A[k] * cexp(s[k] * t[0]);
+        for (size_t j = 0; j < nt && cabs(e) > floor_; j++) {
+            f[j] += cimag(e);
             e *= r;
         }
     }
-    /* the rest in chunks, vectorisable */
+    /* the others in chunks, vectorised across nodes */
     double er[WRC_CHUNK], ei[WRC_CHUNK], rr[WRC_CHUNK], ri[WRC_CHUNK];
-    double ar[WRC_CHUNK], ai[WRC_CHUNK];
+    double ar[WRC_CHUNK], ai[WRC_CHUNK], lcut[WRC_CHUNK];
     for (size_t k0 = 0; k0 < n; k0 += WRC_CHUNK) {
         size_t m = 0;
-        for (size_t i = 0; i < WRC_CHUNK && k0 + i < n; i++) {
-            size_t k = k0 + i;
-            if (creal(s[k]) * h < -1.0) {
-                ar[i] = ai[i] = rr[i] = ri[i] = 0.0;
-            } else {
-                double complex r = cexp(s[k] * h);
-                rr[i] = creal(r); ri[i] = cimag(r);
-                ar[i] = creal(A[k]); ai[i] = cimag(A[k]);
-            }
-            m = i + 1;
+        int growing = 0;
+        for (size_t k = k0; k < n && m < WRC_CHUNK; k++) {
+            if (creal(s[k]) * h < -1.0) continue; /* done above */
+            double a = cabs(A[k]);
+            if (!(a > 0.0)) continue;
+            double complex r = cexp(s[k] * h);
+            rr[m] = creal(r); ri[m] = cimag(r);
+            ar[m] = creal(A[k]); ai[m] = cimag(A[k]);
+            lcut[m] = log(floor_ / a);
+            er[m] = creal(s[k]); ei[m] = cimag(s[k]); /* stash s until seeded */
+            if (creal(s[k]) > 0.0) growing = 1;
+            m++;
         }
-        if (k0 >= nslow) break;
-        for (size_t j = 0; j < nt; j++) {
-            if (j % WRC_RESEED == 0) {
-                double tj = t[0] + h * (double)j;
-                int alive = 0;
-                for (size_t i = 0; i < m; i++) {
-                    double complex x = s[k0 + i] * tj;
-                    if (creal(x) < WRC_LOGTINY || (ar[i] == 0.0 && ai[i] == 0.0)) {
-                        er[i] = ei[i] = 0.0;
-                    } else {
-                        double complex e = cexp(x);
-                        er[i] = creal(e); ei[i] = cimag(e);
-                        alive = 1;
-                    }
-                }
-                if (!alive) break; /* Re s <= 0 here: they stay negligible */
-            }
-            double acc = 0.0;
+        if (m == 0) continue;
+        size_t m0 = m;
+        while (m % WRC_LANES) { /* zero padding: contributes exactly 0 */
+            ar[m] = ai[m] = 0.0; rr[m] = 1.0; ri[m] = 0.0; er[m] = ei[m] = 0.0;
+            lcut[m] = -INFINITY;
+            m++;
+        }
+        /* seeds: E(t_j) for j = 0, WRC_RESEED, 2 WRC_RESEED, ... by multiplying the
+         * previous seed by R = e^{s WRC_RESEED h} (one cexp per node, error ~1e-15
+         * per seed), so the run costs two cexp per node however long it is */
+        double sr[WRC_CHUNK], si[WRC_CHUNK], Rr[WRC_CHUNK], Ri[WRC_CHUNK], qr[WRC_CHUNK], qi[WRC_CHUNK];
+        for (size_t i = 0; i < m; i++) {
+            sr[i] = er[i]; si[i] = ei[i];
+            double complex R = cexp((sr[i] + I * si[i]) * (h * WRC_RESEED));
+            double complex q = cexp((sr[i] + I * si[i]) * t[0]);
+            Rr[i] = creal(R); Ri[i] = cimag(R); qr[i] = creal(q); qi[i] = cimag(q);
+        }
+        for (size_t j = 0; j < nt; j += WRC_RESEED) {
+            double tj = t[0] + h * (double)j;
+            int alive = 0;
             for (size_t i = 0; i < m; i++) {
-                acc += ar[i] * ei[i] + ai[i] * er[i];
-                double xr = er[i] * rr[i] - ei[i] * ri[i];
-                double xi = er[i] * ri[i] + ei[i] * rr[i];
-                er[i] = xr; ei[i] = xi;
+                if (i >= m0 || sr[i] * tj < lcut[i]) {
+                    er[i] = ei[i] = 0.0;
+                } else {
+                    er[i] = qr[i]; ei[i] = qi[i];
+                    alive = 1;
+                }
+                double xr = qr[i] * Rr[i] - qi[i] * Ri[i];
+                qi[i] = qr[i] * Ri[i] + qi[i] * Rr[i];
+                qr[i] = xr;
             }
-            f[j] += acc;
+            if (!alive && !growing) break; /* Re s <= 0: they only decay further */
+            size_t len = (nt - j < WRC_RESEED) ? nt - j : WRC_RESEED;
+            advance(m, len, ar, ai, rr, ri, er, ei, f + j);
         }
     }
 }
