@@ -236,9 +236,82 @@ static void advance(size_t m, size_t len, const double *restrict ar, const doubl
     }
 }
 
-/* f[j] += sum_k Im(A_k e^{s_k t_j}).  On a uniform grid e^{s t} is advanced by
- * one complex multiplication per step and re-seeded with cexp every
- * WRC_RESEED steps (recurrence error below ~3e-14 relative). */
+/* Uniform-grid kernel: f[j] += sum over selected k of Im(A_k e^{s_k (t0 + j h)}),
+ * j < nt.  sel(k) is given by the class array: cls[k] == want.  e^{s t} is
+ * advanced by one complex multiplication per step; seeds every WRC_RESEED
+ * steps come from multiplying by e^{s WRC_RESEED h} (two cexp per node in
+ * all).  Terms below floor_ are dropped. */
+static void uniform_sum(const double complex *s, const double complex *A, const signed char *cls,
+                        int want, size_t n, double t0, double h, size_t nt, double floor_, double *f)
+{
+    double er[WRC_CHUNK], ei[WRC_CHUNK], rr[WRC_CHUNK], ri[WRC_CHUNK];
+    double ar[WRC_CHUNK], ai[WRC_CHUNK], lcut[WRC_CHUNK];
+    double sr[WRC_CHUNK], si[WRC_CHUNK], Rr[WRC_CHUNK], Ri[WRC_CHUNK], qr[WRC_CHUNK], qi[WRC_CHUNK];
+    size_t k = 0;
+    while (k < n) {
+        size_t m = 0;
+        int growing = 0;
+        for (; k < n && m < WRC_CHUNK; k++) {
+            if (cls[k] != want) continue;
+            double a = cabs(A[k]);
+            double complex r = cexp(s[k] * h);
+            rr[m] = creal(r); ri[m] = cimag(r);
+            ar[m] = creal(A[k]); ai[m] = cimag(A[k]);
+            lcut[m] = log(floor_ / a);
+            sr[m] = creal(s[k]); si[m] = cimag(s[k]);
+            if (creal(s[k]) > 0.0) growing = 1;
+            m++;
+        }
+        if (m == 0) break;
+        size_t m0 = m;
+        while (m % WRC_LANES) { /* zero padding: contributes exactly 0 */
+            ar[m] = ai[m] = 0.0; rr[m] = 1.0; ri[m] = 0.0; sr[m] = si[m] = 0.0;
+            lcut[m] = -INFINITY;
+            m++;
+        }
+        for (size_t i = 0; i < m; i++) {
+            double complex R = cexp((sr[i] + I * si[i]) * (h * WRC_RESEED));
+            double complex q = cexp((sr[i] + I * si[i]) * t0);
+            Rr[i] = creal(R); Ri[i] = cimag(R); qr[i] = creal(q); qi[i] = cimag(q);
+        }
+        for (size_t j = 0; j < nt; j += WRC_RESEED) {
+            double tj = t0 + h * (double)j;
+            int alive = 0;
+            for (size_t i = 0; i < m; i++) {
+                if (i >= m0 || sr[i] * tj < lcut[i]) {
+                    er[i] = ei[i] = 0.0;
+                } else {
+                    er[i] = qr[i]; ei[i] = qi[i];
+                    alive = 1;
+                }
+                double xr = qr[i] * Rr[i] - qi[i] * Ri[i];
+                qi[i] = qr[i] * Ri[i] + qi[i] * Rr[i];
+                qr[i] = xr;
+            }
+            if (!alive && !growing) break; /* Re s <= 0: they only decay further */
+            size_t len = (nt - j < WRC_RESEED) ? nt - j : WRC_RESEED;
+            advance(m, len, ar, ai, rr, ri, er, ei, f + j);
+        }
+    }
+}
+
+/* Node classes on a uniform grid of step h. */
+enum { CLS_SKIP = -1, CLS_FINE = 0, CLS_COARSE = 1 };
+#define WRC_LAG 16        /* Lagrange interpolation points on the coarse grid  */
+#define WRC_LAG_THETA 0.28 /* |s| q h at most this for a term to be interpolated */
+#define WRC_QMAX 32
+
+/* f[j] += sum_k Im(A_k e^{s_k t_j}).
+ *
+ * Uniform t: terms that vary slowly over a stride of q points (|s| q h <=
+ * 0.28) are summed on the coarse grid t0 + c q h (extended by 8 coarse
+ * points beyond both ends) and interpolated to every point by 16-point
+ * Lagrange interpolation (exact at the coarse points; the error of each term
+ * e^{st} is at most prod|u - i| (|s| q h)^16/16! <= 6.3e7 0.28^16/16! = 4e-15
+ * of its size);
+ * the other terms by the recurrence on every point; terms decaying faster
+ * than e^{-1} per step by a short scalar recurrence.  q is chosen to
+ * minimise a work estimate.  Non-uniform t: direct cexp. */
 static void expsum_add(const double complex *s, const double complex *A, size_t n,
                        const double *t, size_t nt, double *f)
 {
@@ -260,70 +333,88 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
         return;
     }
     /* nodes decaying faster than e^{-1} per step: scalar recurrence until negligible */
+    signed char clsbuf[1024];
+    signed char *cls = (n <= sizeof clsbuf) ? clsbuf : malloc(n);
+    if (!cls) { /* fall back to the plain kernel on every node without classes */
+        for (size_t j = 0; j < nt; j++)
+            for (size_t k = 0; k < n; k++) f[j] += cimag(A[k] * cexp(s[k] * t[j]));
+        return;
+    }
     for (size_t k = 0; k < n; k++) {
-        if (!(creal(s[k]) * h < -1.0)) continue;
         double a = cabs(A[k]);
-        if (!(a > 0.0) || creal(s[k]) * t[0] < log(floor_ / a)) continue;
+        cls[k] = CLS_FINE;
+        if (!(a > 0.0)) {
+            cls[k] = CLS_SKIP;
+            continue;
+        }
+        if (!(creal(s[k]) * h < -1.0)) continue;
+        cls[k] = CLS_SKIP;
+        if (creal(s[k]) * t[0] < log(floor_ / a)) continue;
         double complex r = cexp(s[k] * h), e = A[k] * cexp(s[k] * t[0]);
         for (size_t j = 0; j < nt && cabs(e) > floor_; j++) {
             f[j] += cimag(e);
             e *= r;
         }
     }
-    /* the others in chunks, vectorised across nodes */
-    double er[WRC_CHUNK], ei[WRC_CHUNK], rr[WRC_CHUNK], ri[WRC_CHUNK];
-    double ar[WRC_CHUNK], ai[WRC_CHUNK], lcut[WRC_CHUNK];
-    for (size_t k0 = 0; k0 < n; k0 += WRC_CHUNK) {
-        size_t m = 0;
-        int growing = 0;
-        for (size_t k = k0; k < n && m < WRC_CHUNK; k++) {
-            if (creal(s[k]) * h < -1.0) continue; /* done above */
-            double a = cabs(A[k]);
-            if (!(a > 0.0)) continue;
-            double complex r = cexp(s[k] * h);
-            rr[m] = creal(r); ri[m] = cimag(r);
-            ar[m] = creal(A[k]); ai[m] = cimag(A[k]);
-            lcut[m] = log(floor_ / a);
-            er[m] = creal(s[k]); ei[m] = cimag(s[k]); /* stash s until seeded */
-            if (creal(s[k]) > 0.0) growing = 1;
-            m++;
-        }
-        if (m == 0) continue;
-        size_t m0 = m;
-        while (m % WRC_LANES) { /* zero padding: contributes exactly 0 */
-            ar[m] = ai[m] = 0.0; rr[m] = 1.0; ri[m] = 0.0; er[m] = ei[m] = 0.0;
-            lcut[m] = -INFINITY;
-            m++;
-        }
-        /* seeds: E(t_j) for j = 0, WRC_RESEED, 2 WRC_RESEED, ... by multiplying the
-         * previous seed by R = e^{s WRC_RESEED h} (one cexp per node, error ~1e-15
-         * per seed), so the run costs two cexp per node however long it is */
-        double sr[WRC_CHUNK], si[WRC_CHUNK], Rr[WRC_CHUNK], Ri[WRC_CHUNK], qr[WRC_CHUNK], qi[WRC_CHUNK];
-        for (size_t i = 0; i < m; i++) {
-            sr[i] = er[i]; si[i] = ei[i];
-            double complex R = cexp((sr[i] + I * si[i]) * (h * WRC_RESEED));
-            double complex q = cexp((sr[i] + I * si[i]) * t[0]);
-            Rr[i] = creal(R); Ri[i] = cimag(R); qr[i] = creal(q); qi[i] = cimag(q);
-        }
-        for (size_t j = 0; j < nt; j += WRC_RESEED) {
-            double tj = t[0] + h * (double)j;
-            int alive = 0;
-            for (size_t i = 0; i < m; i++) {
-                if (i >= m0 || sr[i] * tj < lcut[i]) {
-                    er[i] = ei[i] = 0.0;
-                } else {
-                    er[i] = qr[i]; ei[i] = qi[i];
-                    alive = 1;
-                }
-                double xr = qr[i] * Rr[i] - qi[i] * Ri[i];
-                qi[i] = qr[i] * Ri[i] + qi[i] * Rr[i];
-                qr[i] = xr;
+    /* choose the stride q: work ~ n_coarse (nt/q + 16) + n_fine nt + 16 nt */
+    size_t qbest = 1;
+    double wbest = 0.0;
+    for (size_t k = 0; k < n; k++) wbest += (cls[k] == CLS_FINE);
+    wbest *= (double)nt;
+    if (nt >= 4 * WRC_LAG) {
+        for (size_t q = 2; q <= WRC_QMAX; q *= 2) {
+            double nc = 0.0, nf = 0.0;
+            for (size_t k = 0; k < n; k++) {
+                if (cls[k] != CLS_FINE) continue;
+                if (cabs(s[k]) * (double)q * h <= WRC_LAG_THETA) nc += 1.0;
+                else nf += 1.0;
             }
-            if (!alive && !growing) break; /* Re s <= 0: they only decay further */
-            size_t len = (nt - j < WRC_RESEED) ? nt - j : WRC_RESEED;
-            advance(m, len, ar, ai, rr, ri, er, ei, f + j);
+            double w = nc * ((double)nt / q + WRC_LAG) + nf * (double)nt + 4.0 * WRC_LAG * (double)nt;
+            if (w < 0.8 * wbest) {
+                wbest = w;
+                qbest = q;
+            }
         }
     }
+    if (qbest > 1) {
+        size_t q = qbest;
+        for (size_t k = 0; k < n; k++)
+            if (cls[k] == CLS_FINE && cabs(s[k]) * (double)q * h <= WRC_LAG_THETA) cls[k] = CLS_COARSE;
+        /* coarse grid c = -8 .. nc+8, time t0 + (c) q h */
+        size_t ext = WRC_LAG / 2, ncg = (nt - 1) / q + 1 + 2 * ext + 1;
+        double *g = calloc(ncg, sizeof(double));
+        if (g) {
+            uniform_sum(s, A, cls, CLS_COARSE, n, t[0] - (double)(ext * q) * h, (double)q * h, ncg, floor_, g);
+            /* Lagrange weights for the q fractional offsets (uniform nodes 0..15) */
+            double wl[WRC_QMAX][WRC_LAG];
+            for (size_t r = 0; r < q; r++) {
+                double u = (double)(WRC_LAG / 2 - 1) + (double)r / (double)q; /* position in the stencil */
+                for (int m = 0; m < WRC_LAG; m++) {
+                    double w = 1.0;
+                    for (int l = 0; l < WRC_LAG; l++)
+                        if (l != m) w *= (u - l) / (double)(m - l);
+                    wl[r][m] = w;
+                }
+            }
+            for (size_t j = 0; j < nt; j++) {
+                size_t c = j / q, r = j % q;
+                if (r == 0) {
+                    f[j] += g[c + ext];
+                    continue;
+                }
+                const double *gs = g + c + ext - (WRC_LAG / 2 - 1);
+                double acc = 0.0;
+                for (int m = 0; m < WRC_LAG; m++) acc += wl[r][m] * gs[m];
+                f[j] += acc;
+            }
+            free(g);
+        } else {
+            for (size_t k = 0; k < n; k++)
+                if (cls[k] == CLS_COARSE) cls[k] = CLS_FINE;
+        }
+    }
+    uniform_sum(s, A, cls, CLS_FINE, n, t[0], h, nt, floor_, f);
+    if (cls != clsbuf) free(cls);
 }
 
 void wrc_expsum(const double complex *s, const double complex *A, size_t n,
