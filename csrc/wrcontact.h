@@ -279,9 +279,10 @@ void wrc_expsum(const double complex *s, const double complex *A, size_t n,
 void wrc_expsum_add(const double complex *s, const double complex *A, size_t n,
                     const double *t, size_t nt, double *f); /* f[j] += ... */
 
-/* Durbin / Dubner-Abate Fourier series on Re s = sigma with period 2T [s],
- * N terms, accelerated by the epsilon algorithm (GSL Levin-u).
- * f(t) for 0 < t < 2T.  work: N+1 complex values of F on the line. */
+/* Durbin / Dubner-Abate Fourier series on Re s = sigma [1/s] with period 2T
+ * [s]: nodes sigma + i k pi/T, k = 0..N; the sum of the N+1 values Fs for
+ * 0 < t < 2T, its partial sums accelerated by Wynn's epsilon algorithm
+ * (complex).  ws: 4 (N+1) doubles of scratch. */
 int wrc_durbin_nodes(double sigma, double T, size_t N, double complex *s);
 int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, double t,
                    double *f, double *abserr, double *ws, size_t nws);

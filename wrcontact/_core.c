@@ -700,7 +700,7 @@ static PyObject *py_durbin_sum(PyObject *self, PyObject *args)
     }
     f = (PyArrayObject *)PyArray_SimpleNew(1, &nt, NPY_DOUBLE);
     e = (PyArrayObject *)PyArray_SimpleNew(1, &nt, NPY_DOUBLE);
-    ws = PyMem_RawMalloc((size_t)(2 * N + 2) * sizeof(double));
+    ws = PyMem_RawMalloc((size_t)(4 * N + 4) * sizeof(double));
     if (!f || !e || !ws) {
         if (!ws) PyErr_NoMemory();
         goto done;
@@ -710,7 +710,7 @@ static PyObject *py_durbin_sum(PyObject *self, PyObject *args)
     double *pf = PyArray_DATA(f), *pe = PyArray_DATA(e);
     Py_BEGIN_ALLOW_THREADS
     for (npy_intp j = 0; j < nt && !st; j++)
-        st = wrc_durbin_sum(PyArray_DATA(Fs), (size_t)N, sigma, T, pt[j], pf + j, pe + j, ws, (size_t)(2 * N + 2));
+        st = wrc_durbin_sum(PyArray_DATA(Fs), (size_t)N, sigma, T, pt[j], pf + j, pe + j, ws, (size_t)(4 * N + 4));
     Py_END_ALLOW_THREADS
     if (st) {
         status_error(st, "durbin_sum (0 < t < 2T)");

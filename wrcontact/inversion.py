@@ -13,8 +13,9 @@ nodes that the C core lays out, and sums in C:
 - "talbot": Talbot's contour per time point (fixed Talbot of Abate-Valko with
   nu lifted above omega_max); excellent for short times, fails once
   omega_max t is large (its contour cannot stay near the axis).
-- "durbin": Fourier series on the Bromwich line (period 2T, T >= tmax) with
-  Levin-u acceleration of the partial sums.
+- "durbin": Fourier series on the Bromwich line (period 2T, T = tmax), its
+  partial sums accelerated by Wynn's epsilon algorithm (Pade in e^{i pi t/T},
+  as in Crump and de Hoog); 161 transform values serve every t.
 - "qawf": the Bromwich integral in its cosine form by GSL QAWF (reference;
   slow; calls func one point at a time).
 
@@ -162,18 +163,17 @@ def _talbot(func, t, sigma_max, omega_max, tol, M):
 
 
 def _durbin(func, t, sigma_max, tol, N):
-    tmax = float(np.max(t))
-    T = 1.0 * tmax
-    if N is None:
-        N = 4000
-    N = V.integer("N", N, 8, 10 ** 7)
-    # aliasing error ~ exp(-2 sigma' T) max|f|
-    sigma = sigma_max + np.log(1.0 / tol) / (2.0 * T)
-    s = _core.durbin_nodes(sigma, T * 1.0000001, N)
+    # period 2T with T = tmax; the aliasing error is e^{-2 (sigma - sigma_max) T} f(t + 2T),
+    # so sigma - sigma_max = ln(10/tol)/(2T); rounding grows like e^{sigma t} <= sqrt(10/tol).
+    T = float(np.max(t)) * (1.0 + 1e-9)
+    N = 160 if N is None else V.integer("N", N, 8, 20000)
+    sigma = sigma_max + np.log(10.0 / tol) / (2.0 * T)
+    s = _core.durbin_nodes(sigma, T, N)
     Fs = _call(func, s)
-    f, e = _core.durbin_sum(Fs, sigma, T * 1.0000001, t)
-    f2, _ = _core.durbin_sum(Fs[: N // 2 + 1], sigma, T * 1.0000001, t)
-    return f, np.maximum(e, np.abs(f - f2))
+    f, e = _core.durbin_sum(Fs, sigma, T, t)
+    f2, _ = _core.durbin_sum(Fs[: N // 2 + 1], sigma, T, t)
+    alias = np.exp(-2.0 * (sigma - sigma_max) * T) * np.max(np.abs(f))
+    return f, np.maximum(e, np.abs(f - f2)) + alias
 
 
 def _qawf(func, t, sigma_max, tol):
