@@ -9,8 +9,8 @@
  * combined as C_k = sum_g W_gk exp(s_k (tau_last - tau_g)) and one
  * exponential sum serves them all.  For 0 < t - tau_g < tmin, fixed Talbot;
  * at t = tau_g the initial-value theorem.  Left-half-plane poles of the
- * continued transfer function that lie between the Bromwich line and the
- * contour's ray contribute their residues explicitly. */
+ * continued transfer function (the contact resonance) are subtracted from
+ * the integrand as pole parts and added back exactly. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -22,7 +22,7 @@
 #define MAX_POLES 4
 
 struct wrc_history_ws {
-    wrc_window win[2];   /* [0] fine (level), [1] coarse (level - 1) for the error */
+    wrc_window win[2];   /* [0] the level asked for, [1] the next finer one, for the error */
     int nwin;
     double tmin, tmax;
     size_t cap;          /* nodes allocated per window */
@@ -74,7 +74,11 @@ wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int 
     ws->tmin = tmax / 2000.0;
     ws->nwin = with_err ? 2 : 1;
     for (int i = 0; i < ws->nwin; i++) {
-        wrc_window_spec sp = {ws->tmin, tmax, 0.0, omega_max, 0.0, level - i};
+        /* the error estimate compares with the next finer level (the coarser one
+         * for level 3): |f_L - f_L+1| is then close to the true error of f_L,
+         * since each level is more than ten times more accurate than the last */
+        int lev = (i == 0) ? level : (level < 3 ? level + 1 : level - 1);
+        wrc_window_spec sp = {ws->tmin, tmax, 0.0, omega_max, 0.0, lev};
         if (wrc_window_plan(&sp, &ws->win[i])) goto fail;
         if (ws->win[i].n > ws->cap) ws->cap = ws->win[i].n;
     }
@@ -108,15 +112,6 @@ void wrc_history_free(wrc_history_ws *ws)
 
 size_t wrc_history_nodes(const wrc_history_ws *ws) { return ws->win[0].n; }
 double wrc_history_tmin(const wrc_history_ws *ws) { return ws->tmin; }
-
-/* Is p between the Bromwich segment/line and the ray (so its residue must be
- * added)?  The enclosed side of the upward ray is its left side. */
-static int swept(const wrc_window *w, double complex p)
-{
-    if (!(cimag(p) > w->Omega) || !(creal(p) < w->sigma0)) return 0;
-    double complex d = cexp(I * w->theta), r = p - (w->sigma0 + I * w->Omega);
-    return cimag(conj(d) * r) < 0.0;
-}
 
 /* Group coefficient for kind k: sum over the terms of the group. */
 typedef struct {
@@ -165,24 +160,30 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
     const wrc_window *w = &ws->win[i];
     const double complex *s = ws->s[i], *W = ws->W[i];
     size_t n = w->n;
+    /* Left-half-plane poles of the continued transfer function (the contact
+     * resonance) and their residues N(p)/Dt'(p).  Their pole parts are taken
+     * out of the integrand on the contour and added back exactly as
+     * 2 Re(r e^{p t}), so the result does not depend on where the contour's
+     * ray passes the pole, however close. */
+    double complex p[MAX_POLES], res[MAX_POLES][3];
+    size_t np = 0;
+    int st = wrc_left_poles(sys, p, MAX_POLES, &np);
+    if (st != WRC_OK) return st;
+    for (size_t j = 0; j < np; j++) {
+        double complex N[3], Dt, dD = wrc_Dt_ds(sys, p[j]);
+        base_num(sys, out, p[j], N, &Dt);
+        for (int q = 0; q < 3; q++) res[j][q] = N[q] / dD;
+    }
     for (size_t k = 0; k < n; k++) {
         double complex N[3], Dt;
         base_num(sys, out, s[k], N, &Dt);
-        for (int q = 0; q < 3; q++) ws->g[q][k] = W[k] * N[q] / Dt;
+        for (int q = 0; q < 3; q++) {
+            double complex G = N[q] / Dt;
+            for (size_t j = 0; j < np; j++)
+                G -= res[j][q] / (s[k] - p[j]) + conj(res[j][q]) / (s[k] - conj(p[j]));
+            ws->g[q][k] = W[k] * G;
+        }
     }
-    /* left poles in the swept region and their residues N(p)/Dt'(p) */
-    double complex p[MAX_POLES], res[MAX_POLES][3];
-    size_t np = 0, nfound = 0;
-    int st = wrc_left_poles(sys, p, MAX_POLES, &nfound);
-    if (st != WRC_OK && st != WRC_ENOCONV) return st;
-    for (size_t j = 0; j < nfound && j < MAX_POLES; j++) {
-        if (!swept(w, p[j])) continue;
-        double complex N[3], Dt, dD = wrc_Dt_ds(sys, p[j]);
-        base_num(sys, out, p[j], N, &Dt);
-        for (int q = 0; q < 3; q++) res[np][q] = N[q] / dD;
-        p[np++] = p[j];
-    }
-    if (st == WRC_ENOCONV) return st;
 
     /* walk through t (sorted) with the active prefix of groups */
     size_t j = 0, m = 0; /* m: number of contour-active groups */

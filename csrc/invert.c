@@ -187,9 +187,10 @@ int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W)
 
 #define WRC_CHUNK 64
 #define WRC_RESEED 128
-/* Terms below WRC_DROP * max_k |A_k| are dropped (they cannot change the sum
- * in double precision); this also keeps the arithmetic out of the slow
- * subnormal range and skips the far, fast-decaying contour nodes. */
+/* Terms below WRC_DROP times the largest term |A_k e^{s_k t}| (at the first
+ * time of a uniform run) are dropped: they cannot change the sum in double
+ * precision; this keeps the arithmetic out of the slow subnormal range and
+ * skips the far, fast-decaying contour nodes. */
 #define WRC_DROP 1e-18
 
 static int is_uniform(const double *t, size_t nt, double *dt)
@@ -314,23 +315,34 @@ enum { CLS_SKIP = -1, CLS_FINE = 0, CLS_COARSE = 1 };
 static void expsum_add(const double complex *s, const double complex *A, size_t n,
                        const double *t, size_t nt, double *f)
 {
-    double amax = 0.0;
-    for (size_t k = 0; k < n; k++) amax = fmax(amax, cabs(A[k]));
-    if (!(amax > 0.0) || nt == 0) return;
-    double floor_ = WRC_DROP * amax;
+    if (nt == 0 || n == 0) return;
     double h;
     if (!is_uniform(t, nt, &h)) {
         for (size_t j = 0; j < nt; j++) {
-            double acc = 0.0;
+            /* drop terms below WRC_DROP times the largest |A_k e^{s_k t_j}| */
+            double lmax = -INFINITY;
+            for (size_t k = 0; k < n; k++) {
+                double a = cabs(A[k]);
+                if (a > 0.0) lmax = fmax(lmax, log(a) + creal(s[k]) * t[j]);
+            }
+            double lcut = lmax + log(WRC_DROP), acc = 0.0;
             for (size_t k = 0; k < n; k++) {
                 double a = cabs(A[k]);
                 double complex x = s[k] * t[j];
-                if (a > 0.0 && creal(x) > log(floor_ / a)) acc += cimag(A[k] * cexp(x));
+                if (a > 0.0 && log(a) + creal(x) > lcut) acc += cimag(A[k] * cexp(x));
             }
             f[j] += acc;
         }
         return;
     }
+    /* the largest term at the first time sets the drop level for the run */
+    double lmax = -INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        double a = cabs(A[k]);
+        if (a > 0.0) lmax = fmax(lmax, log(a) + creal(s[k]) * t[0]);
+    }
+    if (!isfinite(lmax)) return;
+    double floor_ = exp(lmax + log(WRC_DROP));
     /* nodes decaying faster than e^{-1} per step: scalar recurrence until negligible */
     signed char clsbuf[1024];
     signed char *cls = (n <= sizeof clsbuf) ? clsbuf : malloc(n);
@@ -524,23 +536,32 @@ static double qawf_re(double w, void *p)
 }
 
 int wrc_bromwich_qawf(wrc_lfunc F, void *ctx, double sigma, double t, double epsabs,
-                      size_t limit, double *f, double *abserr)
+                      size_t limit, double omega_split, double *f, double *abserr)
 {
-    if (!(t > 0.0) || !(epsabs > 0.0) || limit < 10) return WRC_EDOM;
+    /* [0, omega_split] by QAWO (a finite cosine-weighted interval, adaptive, so a
+     * resonance there is found), the tail by QAWF cycle by cycle.  QAWF alone
+     * can declare convergence on the tiny early cycles before it reaches a
+     * resonance at high frequency. */
+    if (!(t > 0.0) || !(epsabs > 0.0) || limit < 10 || !(omega_split >= 0.0)) return WRC_EDOM;
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(limit);
     gsl_integration_workspace *cw = gsl_integration_workspace_alloc(limit);
     gsl_integration_qawo_table *tb = gsl_integration_qawo_table_alloc(t, 1.0, GSL_INTEG_COSINE, 25);
+    gsl_integration_qawo_table *tb2 =
+        omega_split > 0.0 ? gsl_integration_qawo_table_alloc(t, omega_split, GSL_INTEG_COSINE, 25) : NULL;
     int status = WRC_ENOMEM;
-    if (w && cw && tb) {
+    if (w && cw && tb && (tb2 || omega_split == 0.0)) {
         qawf_ctx c = {F, ctx, sigma, 0};
         gsl_function fn = {qawf_re, &c};
-        double r, e;
-        int st = gsl_integration_qawf(&fn, 0.0, epsabs, limit, w, cw, tb, &r, &e);
+        double r1 = 0.0, e1 = 0.0, r2, e2;
+        int st1 = GSL_SUCCESS;
+        if (tb2) st1 = gsl_integration_qawo(&fn, 0.0, 0.5 * epsabs, 0.0, limit, w, tb2, &r1, &e1);
+        int st2 = gsl_integration_qawf(&fn, omega_split, 0.5 * epsabs, limit, w, cw, tb, &r2, &e2);
         double scale = 2.0 * exp(sigma * t) / WRC_PI;
-        *f = scale * r;
-        if (abserr) *abserr = scale * e;
-        status = c.failed ? WRC_ECALLBACK : (st == GSL_SUCCESS ? WRC_OK : WRC_EACCURACY);
+        *f = scale * (r1 + r2);
+        if (abserr) *abserr = scale * (e1 + e2);
+        status = c.failed ? WRC_ECALLBACK : ((st1 == GSL_SUCCESS && st2 == GSL_SUCCESS) ? WRC_OK : WRC_EACCURACY);
     }
+    if (tb2) gsl_integration_qawo_table_free(tb2);
     if (tb) gsl_integration_qawo_table_free(tb);
     if (cw) gsl_integration_workspace_free(cw);
     if (w) gsl_integration_workspace_free(w);

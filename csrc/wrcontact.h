@@ -166,7 +166,7 @@ double complex wrc_Z_eq50(double complex s, double v, double gamma, double u1, d
 /* ------------------------------------------------------------------ */
 /* Track receptance and the coupled system (track.c), s [1/s]         */
 /* ------------------------------------------------------------------ */
-/* q(s)^(1/4) [m^-1/2], q = s^2/a^2 + b^2, continued analytically from the
+/* q(s)^(1/4) [1/m], q = s^2/a^2 + b^2 [1/m^4], continued analytically from the
  * decaying branch (Re k0 > |Im k0| for Re s > 0) into Re s < 0 with the cuts
  * running horizontally to the left of s = +-i w_c (DESIGN.md section 2). */
 double complex wrc_q14(const wrc_track *tr, double complex s);
@@ -288,17 +288,18 @@ int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, d
                    double *f, double *abserr, double *ws, size_t nws);
 
 /* Reference: f(t) = (2 e^{sigma t}/pi) int_0^inf Re F(sigma + i w) cos(w t) dw
- * (Appendix B corrected), GSL QAWF.  Slow; for verification. */
+ * (Appendix B corrected): GSL QAWO on [0, omega_split] [rad/s] (put it above
+ * the highest resonance), QAWF on the tail.  Slow; for verification. */
 int wrc_bromwich_qawf(wrc_lfunc F, void *ctx, double sigma, double t, double epsabs,
-                      size_t limit, double *f, double *abserr);
+                      size_t limit, double omega_split, double *f, double *abserr);
 
 /* ------------------------------------------------------------------ */
 /* Time histories (history.c)                                          */
 /* ------------------------------------------------------------------ */
 /* Workspace for histories on [0, tmax] [s] of systems whose rail cut-off
  * frequency is at most omega_max [rad/s]: the window contour (level 1..3,
- * see wrc_window_spec) and, with with_err, a coarser one for the error
- * estimate.  One workspace serves any number of parameter sets in turn
+ * see wrc_window_spec) and, with with_err, the next finer one (the coarser
+ * one for level 3) for the error estimate.  One workspace serves any number of parameter sets in turn
  * (not concurrently).  Returns NULL on bad arguments or out of memory. */
 typedef struct wrc_history_ws wrc_history_ws;
 wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int with_err);
@@ -309,7 +310,7 @@ double wrc_history_tmin(const wrc_history_ws *ws);  /* window start [s] */
 /* x[j] = X(t[j]) for output `out` (WRC_OUT_*), t sorted ascending, finite and
  * <= tmax [s] (t < 0 gives 0: causality).  The excitation terms must be
  * sorted by delay.  err (may be NULL): per-point error estimate, the
- * difference from the coarser node set (needs with_err). */
+ * difference from the second node set (needs with_err). */
 int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitation *ex,
                     double v0, int out, const double *t, size_t nt, double *x, double *err);
 

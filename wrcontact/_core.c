@@ -271,7 +271,7 @@ static const ufunc_def UFUNCS[] = {
     {"kink_z_small", a_kink_z_small, "ddddd" "d", 5, 1, "kink_z_small(t, v, gamma, u1, R) -> z [m], eq 27."},
     {"kink_Z_exact", a_kink_Z_exact, "Ddddd" "D", 5, 1, "kink_Z_exact(s, v, gamma, u1, R) -> Z [m s]."},
     {"kink_Z_small", a_kink_Z_small, "Ddddd" "D", 5, 1, "kink_Z_small(s, v, gamma, u1, R) -> Z [m s], eq 50."},
-    {"q14", a_q14, "Dddd" "D", 4, 1, "q14(s, EI, rhoA, kf) -> continued q^(1/4) [m^-1/2]."},
+    {"q14", a_q14, "Dddd" "D", 4, 1, "q14(s, EI, rhoA, kf) -> continued q^(1/4) [1/m]."},
     {"receptance", a_receptance, "Dddd" "D", 4, 1, "receptance(s, EI, rhoA, kf) -> 1/(8 EI k0^3) [m/N], eq 44."},
     {"receptance_x", a_receptance_x, "Ddddd" "D", 5, 1, "receptance_x(s, x, EI, rhoA, kf) -> -W(x,s)/F(s) [m/N], eq 44."},
     {"D", a_D, "D" SYS6 "D", 7, 1, "D(s, EI, rhoA, kf, mw, ksusp, kH) [m/N], denominator of eq 48."},
@@ -604,7 +604,7 @@ static PyObject *py_talbot_nodes(PyObject *self, PyObject *args)
     return r;
 }
 
-/* window_nodes(tmin, tmax, sigma_max, omega_max, level, theta) -> s, W */
+/* window_nodes(tmin, tmax, sigma_max, omega_max, level, theta) -> s, W, geometry dict */
 static PyObject *py_window_nodes(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -628,7 +628,8 @@ static PyObject *py_window_nodes(PyObject *self, PyObject *args)
         Py_DECREF(W);
         return status_error(st, "window nodes");
     }
-    PyObject *r = Py_BuildValue("OO", s, W);
+    PyObject *r = Py_BuildValue("OO{s:d,s:d,s:d,s:n,s:n}", s, W, "sigma0", w.sigma0, "Omega", w.Omega, "theta",
+                                w.theta, "nvert", (Py_ssize_t)w.nvert, "narm", (Py_ssize_t)w.narm);
     Py_DECREF(s);
     Py_DECREF(W);
     return r;
@@ -755,9 +756,9 @@ static PyObject *py_qawf(PyObject *self, PyObject *args)
 {
     (void)self;
     PyObject *func;
-    double sigma, t, epsabs;
+    double sigma, t, epsabs, split;
     Py_ssize_t limit;
-    if (!PyArg_ParseTuple(args, "Odddn", &func, &sigma, &t, &epsabs, &limit)) return NULL;
+    if (!PyArg_ParseTuple(args, "Oddddn", &func, &sigma, &t, &epsabs, &split, &limit)) return NULL;
     if (!PyCallable_Check(func)) {
         PyErr_SetString(PyExc_TypeError, "func must be callable");
         return NULL;
@@ -768,9 +769,9 @@ static PyObject *py_qawf(PyObject *self, PyObject *args)
     }
     pycb_t cb = {func, 0};
     double f = 0, e = 0;
-    int st = wrc_bromwich_qawf(py_lfunc, &cb, sigma, t, epsabs, (size_t)limit, &f, &e);
+    int st = wrc_bromwich_qawf(py_lfunc, &cb, sigma, t, epsabs, (size_t)limit, split, &f, &e);
     if (cb.failed) return NULL;
-    if (st && st != WRC_EACCURACY) return status_error(st, "qawf (t > 0, epsabs > 0)");
+    if (st && st != WRC_EACCURACY) return status_error(st, "qawf (t > 0, epsabs > 0, split >= 0)");
     return Py_BuildValue("ddi", f, e, st == WRC_OK);
 }
 

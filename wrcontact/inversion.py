@@ -15,7 +15,9 @@ nodes that the C core lays out, and sums in C:
   omega_max t is large (its contour cannot stay near the axis).
 - "durbin": Fourier series on the Bromwich line (period 2T, T = tmax), its
   partial sums accelerated by Wynn's epsilon algorithm (Pade in e^{i pi t/T},
-  as in Crump and de Hoog); 161 transform values serve every t.
+  as in Crump and de Hoog); 161 transform values serve every t.  Its domain is
+  0.05 tmax <= t <= tmax: near t = 0 (and near a jump) the series converges
+  slowly and the estimate says so.
 - "qawf": the Bromwich integral in its cosine form by GSL QAWF (reference;
   slow; calls func one point at a time).
 
@@ -33,7 +35,7 @@ from . import _core
 from . import _validate as V
 from .history import AccuracyWarning
 
-__all__ = ["invert", "AccuracyError", "WINDOW_RATIO"]
+__all__ = ["invert", "invert_delayed", "AccuracyError", "WINDOW_RATIO"]
 
 WINDOW_RATIO = 2000.0
 
@@ -65,7 +67,10 @@ def invert(func, t, method="auto", tol=1e-10, sigma_max=0.0, omega_max=0.0, pole
     ----------
     func : callable
         Vectorised F: takes a 1-D complex array s [1/s], returns F(s) of the same shape.
-        F must be real on the real axis (f real) and analytic right of Re s = sigma_max.
+        F must be real on the real axis (f real), analytic right of Re s = sigma_max, and
+        bounded as |s| -> infinity in Re s < 0 (no delays e^{-tau s}: use ``invert_delayed``).
+        Branch cuts must run left of the singularities, horizontally: write
+        1/sqrt(s^2+1) as (s-1j)**-0.5 * (s+1j)**-0.5, not (s*s+1)**-0.5.
     t : array_like [s], > 0.
     method : "auto", "window", "talbot", "durbin", "qawf".
     tol : float
@@ -74,10 +79,14 @@ def invert(func, t, method="auto", tol=1e-10, sigma_max=0.0, omega_max=0.0, pole
         Singularity bound: Re p <= sigma_max; singularities in the left half-plane near the
         imaginary axis have |Im p| <= omega_max [rad/s].
     poles : sequence of (p, residue) pairs
-        Left-half-plane poles above omega_max in the upper half-plane that the window
-        contour's ray passes below; their residue terms 2 Re(r e^{pt}) are added.
+        Poles in the upper-left quadrant above omega_max (with their residues of F).  The
+        window method subtracts their pole parts on the contour and adds 2 Re(r e^{pt});
+        Talbot raises its node count to 2 |p| t so that they are small on its scale.
     error : bool
-        Return (f, error_estimate) instead of f.
+        Return (f, error_estimate).  For "window" the estimate is the largest of: the
+        difference from the next finer node set, the difference from a second contour whose ray
+        is steeper (105 degrees: this exposes a pole missing from ``poles``), and the
+        rounding bound 1e-15 sum_k |W_k F(s_k) e^{s_k t}|.
     strict : bool
         Raise AccuracyError instead of warning when the estimate exceeds tol * max|f|.
 
@@ -91,22 +100,26 @@ def invert(func, t, method="auto", tol=1e-10, sigma_max=0.0, omega_max=0.0, pole
     omega_max = float(V.nonnegative("omega_max", omega_max, "rad/s"))
     if not callable(func):
         raise TypeError("func must be callable")
+    poles = [(complex(p), complex(r)) for p, r in poles]
+    for p, _ in poles:
+        if not (p.imag > 0 and p.real < 0):
+            raise ValueError(f"poles must lie in the upper-left quadrant (got {p}); give the upper one of a pair")
     tf = t.ravel()
     if method == "auto":
         method = "window"
     if method == "window":
-        f, e = _window(func, tf, sigma_max, omega_max, poles, level, theta)
+        f, e = _window(func, tf, sigma_max, omega_max, poles, level, theta, error)
     elif method == "talbot":
-        f, e = _talbot(func, tf, sigma_max, omega_max, tol, M)
+        f, e = _talbot(func, tf, sigma_max, omega_max, tol, M, poles)
     elif method == "durbin":
         f, e = _durbin(func, tf, sigma_max, tol, N)
     elif method == "qawf":
-        f, e = _qawf(func, tf, sigma_max, tol)
+        f, e = _qawf(func, tf, sigma_max, omega_max, tol)
     else:
         raise ValueError(f"method must be one of 'auto', 'window', 'talbot', 'durbin', 'qawf' (got {method!r})")
     scale = np.max(np.abs(f)) if f.size else 0.0
     worst = float(np.max(e)) if e.size else 0.0
-    if scale > 0 and worst > tol * scale:
+    if (scale > 0 and worst > tol * scale) or not np.all(np.isfinite(f)):
         msg = (f"{method}: error estimate {worst:.3g} exceeds tol * max|f| = {tol * scale:.3g}"
                + (" (Talbot cannot enclose singularities near the axis at large omega_max*t; use 'window')"
                   if method == "talbot" else ""))
@@ -117,7 +130,48 @@ def invert(func, t, method="auto", tol=1e-10, sigma_max=0.0, omega_max=0.0, pole
     return (f, e.reshape(t.shape)) if error else f
 
 
-def _window(func, t, sigma_max, omega_max, poles, level, theta):
+def invert_delayed(func, t, delays, **kwargs):
+    """f(t) = sum_k c_k g(t - tau_k) H(t - tau_k) for F(s) = sum_k c_k exp(-tau_k s) G(s).
+
+    The shift theorem: ``func`` is the undelayed G(s); ``delays`` a sequence of
+    (tau_k [s] >= 0, c_k).  Each shifted copy is inverted at t - tau_k > 0 only, so no
+    contour sees the growing exponential and the jump times are exact.  Other keyword
+    arguments as for ``invert``; with error=True the estimates add up.
+    """
+    t = V.nonnegative("t", t, "s")
+    err_wanted = kwargs.pop("error", False)
+    out = np.zeros(t.shape)
+    est = np.zeros(t.shape)
+    for tau, c in delays:
+        tau = float(V.nonnegative("tau", tau, "s"))
+        c = float(V.real("c", c))
+        m = t > tau
+        if np.any(m):
+            g, e = invert(func, t[m] - tau, error=True, **kwargs)
+            out[m] += c * g
+            est[m] += abs(c) * e
+    return (out, est) if err_wanted else out
+
+
+def _window_once(func, ts, tmin, tmax, sigma_max, omega_max, poles, level, th, rounding=False):
+    """One window contour.  The pole parts r/(s - p) + conj(r)/(s - conj p) of the given
+    poles are subtracted from F on the contour and added back exactly as 2 Re(r e^{pt}),
+    so the result does not depend on where the contour passes them."""
+    s, W, geo = _core.window_nodes(tmin, tmax, sigma_max, omega_max, level, th)
+    Fs = _call(func, s)
+    for p, r in poles:
+        Fs = Fs - (r / (s - p) + np.conj(r) / (s - np.conj(p)))
+    A = W * Fs
+    v = _core.expsum(s, A, ts)
+    for p, r in poles:
+        v = v + 2.0 * np.real(r * np.exp(p * ts))
+    rnd = None
+    if rounding:  # 1e-15 sum_k |A_k| e^{Re s_k t}
+        rnd = 1e-15 * _core.expsum(s.real.astype(complex), 1j * np.abs(A), ts)
+    return v, rnd
+
+
+def _window(func, t, sigma_max, omega_max, poles, level, theta, want_error):
     level = V.integer("level", level, 1, 3)
     th = 0.0 if theta is None else float(V.in_range("theta", theta, np.pi / 2, np.pi, unit="rad"))
     f = np.zeros_like(t)
@@ -125,41 +179,48 @@ def _window(func, t, sigma_max, omega_max, poles, level, theta):
     order = np.argsort(t)
     ts = t[order]
     fs = np.empty_like(ts)
-    es = np.empty_like(ts)
+    es = np.zeros_like(ts)
     # windows [tmax/RATIO, tmax] from the largest t downwards
     j = ts.size
     while j > 0:
-        tmax = ts[j - 1]
+        tmax = ts[j - 1] * (1 + 1e-12)
         tmin = tmax / WINDOW_RATIO
         k = np.searchsorted(ts, tmin, side="left")
         sl = slice(k, j)
-        vals = []
-        for lev in (level, level - 1):
-            s, W = _core.window_nodes(tmin, tmax * (1 + 1e-12), sigma_max, omega_max, lev, th)
-            A = W * _call(func, s)
-            v = _core.expsum(s, A, ts[sl])
-            for p, r in poles:
-                v = v + 2.0 * np.real(complex(r) * np.exp(complex(p) * ts[sl]))
-            vals.append(v)
-        fs[sl] = vals[0]
-        es[sl] = np.abs(vals[0] - vals[1])
+        v, rnd = _window_once(func, ts[sl], tmin, tmax, sigma_max, omega_max, poles, level, th, rounding=True)
+        fs[sl] = v
+        est = rnd
+        if want_error:
+            lev2 = level + 1 if level < 3 else level - 1
+            v1, _ = _window_once(func, ts[sl], tmin, tmax, sigma_max, omega_max, poles, lev2, th)
+            v2, _ = _window_once(func, ts[sl], tmin, tmax, sigma_max, omega_max, poles, level,
+                                 np.deg2rad(105.0))
+            est = np.maximum(np.maximum(np.abs(v - v1), np.abs(v - v2)), rnd)
+        es[sl] = est
         j = k
     f[order] = fs
     e[order] = es
     return f, e
 
 
-def _talbot(func, t, sigma_max, omega_max, tol, M):
+def _talbot(func, t, sigma_max, omega_max, tol, M, poles=()):
     if M is None:
         # Abate-Valko: about 0.6 M significant digits, capped by rounding (exp(2M/5) growth)
         M = int(np.clip(np.ceil(-np.log10(tol) / 0.6), 12, 28))
     M = V.integer("M", M, 4, 4096)
-    out = []
-    for m in (M, max(4, M - 4)):
-        s, W = _core.talbot_nodes(t, m, sigma_max, omega_max)
-        Fs = _call(func, s.ravel()).reshape(s.shape)
-        out.append(np.sum(np.imag(W * Fs), axis=1))
-    return out[0], np.abs(out[0] - out[1])
+    # Fixed Talbot converges once the singularities are small on its scale, |p| t << M:
+    # with given poles, M is raised to 2 |p - sigma_max| t per time point (at most 3 M).
+    pmax = max((abs(p - sigma_max) for p, _ in poles), default=0.0)
+    f = np.empty_like(t)
+    e = np.empty_like(t)
+    for i, ti in enumerate(t):
+        mi = int(min(3 * M, max(M, np.ceil(2.0 * pmax * ti))))
+        v = []
+        for m in (mi, max(4, mi - 4)):  # the estimate: the same rule with 4 nodes fewer
+            s, W = _core.talbot_nodes(np.array([ti]), m, sigma_max, omega_max)
+            v.append(np.sum(np.imag(W[0] * _call(func, s[0]))))
+        f[i], e[i] = v[0], abs(v[0] - v[1])
+    return f, e
 
 
 def _durbin(func, t, sigma_max, tol, N):
@@ -176,8 +237,9 @@ def _durbin(func, t, sigma_max, tol, N):
     return f, np.maximum(e, np.abs(f - f2)) + alias
 
 
-def _qawf(func, t, sigma_max, tol):
+def _qawf(func, t, sigma_max, omega_max, tol):
     sigma = sigma_max + 1.0 / np.max(t)
+    split = 2.0 * omega_max + 50.0 * (sigma - sigma_max)
 
     def scalar(s):
         return complex(_call(func, np.array([s], complex))[0])
@@ -185,6 +247,10 @@ def _qawf(func, t, sigma_max, tol):
     f = np.empty_like(t)
     e = np.empty_like(t)
     for i, ti in enumerate(t):
-        scale = 1.0
-        f[i], e[i], ok = _core.qawf(scalar, sigma, ti, max(tol * scale * np.exp(-sigma * ti), 1e-300), 2000)
+        # absolute tolerance for the integral: tol times an estimate of the scale of f
+        scale = abs(scalar(sigma + 1.0 / ti)) / ti if i == 0 else max(abs(f[:i]).max(), 1e-300)
+        f[i], e[i], ok = _core.qawf(scalar, sigma, ti, max(0.1 * tol * scale * np.exp(-sigma * ti), 1e-300),
+                                    split, 5000)
+        if not ok:
+            e[i] = max(e[i], abs(f[i]))  # GSL could not reach the tolerance: say so
     return f, e

@@ -1,0 +1,162 @@
+"""The command line: ``python -m wrcontact paper`` and ``history``, run as a user would."""
+import csv
+import os
+import pathlib
+import struct
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+FIGURES = ["fig08", "fig09", "fig11", "fig13", "fig15", "fig16", "fig17", "fig18"]
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def run(*args, cwd=None, timeout=300):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env["MPLBACKEND"] = "Agg"
+    return subprocess.run([sys.executable, "-m", "wrcontact", *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def paper_out(tmp_path_factory):
+    pytest.importorskip("matplotlib")
+    out = tmp_path_factory.mktemp("paper") / "new" / "dir"  # created by the command
+    p = run("paper", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    return out, p
+
+
+@pytest.fixture(scope="module")
+def table(paper_out):
+    out, _ = paper_out
+    with open(out / "table.csv", newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def _row(rows, prefix):
+    hits = [r for r in rows if r["quantity"].startswith(prefix)]
+    assert len(hits) == 1, f"no unique row starting with {prefix!r}"
+    return hits[0]
+
+
+def _png_size(path):
+    data = path.read_bytes()
+    assert data[:8] == PNG_MAGIC, f"{path.name} is not a PNG"
+    assert data[12:16] == b"IHDR"
+    return struct.unpack(">II", data[16:24])
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_paper_writes_nontrivial_png(paper_out, name):
+    out, _ = paper_out
+    path = out / f"{name}.png"
+    assert path.is_file()
+    assert path.stat().st_size > 10_000
+    w, h = _png_size(path)
+    assert w > 600 and h > 300
+
+
+def test_paper_progress_on_stderr_table_on_stdout(paper_out):
+    _, p = paper_out
+    assert "[1/9] fig08.png" in p.stderr and "table" in p.stderr
+    assert "t_B" in p.stdout and "0.00136628" in p.stdout
+    lines = p.stdout.splitlines()
+    assert lines[0].split()[:3] == ["quantity", "paper", "computed"]
+    # aligned: the "paper" column starts at the same offset on every row
+    col = lines[0].index("paper")
+    assert all(line[col - 2:col] == "  " for line in lines[2:])
+
+
+def test_table_files(paper_out, table):
+    out, _ = paper_out
+    assert len(table) == 8
+    md = (out / "table.md").read_text(encoding="utf-8")
+    assert "| quantity | paper | computed | note |" in md
+    assert md.count("\n|") >= 9
+
+
+def test_table_values(table):
+    tB = _row(table, "t_B")
+    assert tB["paper"] == "0.0014"
+    assert float(tB["computed"]) == pytest.approx(0.001366284, rel=1e-6)
+    tC = _row(table, "t_C")
+    assert tC["paper"] == "0.011"
+    assert float(tC["computed"]) == pytest.approx(0.0111577, rel=1e-5)
+    assert "visible in Fig. 17" in tC["note"]
+    wc = _row(table, "rail cut-off")
+    assert wc["paper"] == "940"
+    assert float(wc["computed"]) == pytest.approx(939.332, abs=1e-3)
+    tm = _row(table, "trapped mode")
+    assert float(tm["computed"]) == pytest.approx(191.26, abs=0.01)
+    kH = _row(table, "k_H")
+    assert float(kH["computed"]) == pytest.approx(1.49456e9, rel=1e-5)
+    assert "0.36 %" in kH["note"]
+    fmin = float(_row(table, "min F after the step")["computed"])
+    assert fmin < -500e3 and fmin == pytest.approx(-520.28e3, rel=2e-4)
+    kmin = float(_row(table, "min F after the kink")["computed"])
+    assert -112.5e3 < kmin < 0
+    pole = complex(_row(table, "contact-resonance")["computed"])
+    assert pole.real == pytest.approx(-3330.49, abs=0.01)
+    assert pole.imag == pytest.approx(6002.89, abs=0.01)
+
+
+# ----------------------------------------------------------------- history
+def test_history_csv(tmp_path):
+    path = tmp_path / "out.csv"
+    p = run("history", "--step", "1e-3", "--speed", "22.2", "--tmax", "0.2", "--csv", str(path))
+    assert p.returncode == 0, p.stderr
+    assert "wrote" in p.stderr
+    with open(path) as f:
+        assert f.readline().strip() == "t,F,u,w0"
+    d = np.loadtxt(path, delimiter=",", skiprows=1)
+    assert d.shape == (2001, 4)
+    t, F, u, w0 = d.T
+    assert t[0] == 0 and t[-1] == pytest.approx(0.2)
+    assert F[0] == 0 and u[0] == 0 and w0[0] == 0
+    assert F.min() == pytest.approx(-520.3e3, rel=5e-3)  # 0.1 ms grid
+    # F = k_H (z + w0 - u) with z = u0 after t_B
+    late = t > 0.01
+    assert np.allclose(F[late], 1.4945589278e9 * (1e-3 + w0[late] - u[late]), rtol=1e-6, atol=1.0)
+
+
+def test_history_stdout_kink_single(tmp_path):
+    p = run("history", "--kink", "0.01", "2.5e-3", "--contact", "single", "-n", "11", "--tmax", "0.01",
+            cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.strip().splitlines()
+    assert lines[0] == "t,F,u,w0" and len(lines) == 12
+    assert [float(x) for x in lines[1].split(",")] == [0.0, 0.0, 0.0, 0.0]
+
+
+def test_help():
+    p = run("--help")
+    assert p.returncode == 0 and "paper" in p.stdout and "history" in p.stdout
+    p = run("history", "--help")
+    assert p.returncode == 0 and "--step" in p.stdout and "--csv" in p.stdout
+
+
+@pytest.mark.parametrize("args", [
+    (),                                        # no subcommand
+    ("frobnicate",),                           # unknown subcommand
+    ("paper",),                                # --out missing
+    ("history", "--step", "-1"),               # argparse-level check
+    ("history", "--speed", "abc"),
+    ("history", "--speed", "0"),
+    ("history", "-n", "1"),
+    ("history", "--step", "0.6"),              # library check: u0 < R
+    ("history", "--kink", "0.5", "1e-3"),      # outside the small-angle model
+    ("history", "--step", "1e-3", "--kink", "0.01", "2e-3"),
+    ("history", "--csv", "/nonexistent-dir/x.csv"),
+])
+def test_user_errors_exit_2_without_traceback(args, tmp_path):
+    p = run(*args, cwd=tmp_path)
+    assert p.returncode == 2, (args, p.stdout, p.stderr)
+    assert "Traceback" not in p.stderr
+    if args:
+        assert "error" in p.stderr

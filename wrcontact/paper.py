@@ -1,0 +1,383 @@
+"""Everything the paper's figures and numbers need, computed with the public API.
+
+Each ``figN_data()`` function returns a plain dict of NumPy arrays (and the
+scalars a figure marks) for Fig. N of Steenbergen, "The applicability of
+lumped wheel models in the analysis of dynamic wheel-rail contact for
+short-length rail irregularities"; ``wrcontact.plotting`` draws them and the
+notebooks and ``python -m wrcontact paper`` use the same functions, so they
+agree.  ``paper_table()`` sets the paper's printed numbers beside the
+computed ones.
+
+Conventions (SI units): t = 0 is the moment the wheel reaches the
+irregularity; the contact force F is the dynamic part (static load excluded),
+positive in compression, F = k_H (z + w0 - u) (eq 36), so after an upward
+impact it goes negative (tension: loss of contact in reality).
+
+Only the public ``wrcontact`` API is used here.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+import wrcontact as wr
+
+__all__ = [
+    "SPEED", "STEP_U0", "SHORT17", "KINK_GAMMA", "KINK_U1", "FIG9", "FIG13_SIGMA", "SHORT", "LONG",
+    "fig8_data", "fig9_data", "fig11_data", "fig13_data", "fig15_data", "fig16_data", "fig17_data",
+    "fig18_data", "history_windows", "step_min_force", "kink_slope_jump", "trapped_mode_from_history",
+    "sweep_step_peaks", "sweep_kink_peaks", "Row", "paper_table", "paper_numbers", "format_table",
+    "table_csv", "table_markdown",
+]
+
+# ------------------------------------------------------------------ cases
+SPEED = 22.2            # m/s, Table 1 (80 km/h)
+STEP_U0 = 1e-3          # m, section 8 / Fig. 14
+KINK_GAMMA = 0.01       # rad
+KINK_U1 = 2.5e-3        # m
+#: Fig. 9 example (section 4.2): gamma = 18 deg, R = 0.4 m, u1 = 0.04 m, v = 80 km/h
+FIG9 = dict(gamma=math.radians(18.0), R=0.4, u1=0.04, v=80.0 / 3.6)
+FIG13_SIGMA = 0.1       # 1/s, Fig. 13 caption
+SHORT = (0.0, 0.01)     # s, the left ("short time") panels of Figs. 15-17
+LONG = (0.0, 0.2)       # s, the right ("longer time") panels
+
+
+def _R():
+    return float(wr.Wheel().R)
+
+
+# ---------------------------------------------------------------- Fig. 8
+def fig8_data(n=801, gamma_min=1e-4):
+    """xi(gamma) = 1 - 2 sin(gamma/2)/sin(2 gamma) (eq 24) on 0 < gamma < pi/2.
+
+    xi -> 1/2 as gamma -> 0 and -> -infinity as gamma -> pi/2.  Returns gamma [rad], xi [-].
+    """
+    g = np.linspace(gamma_min, np.pi / 2 - 1e-3, n)
+    return {"gamma": g, "xi": np.asarray(wr.kink_xi(g)), "small_angle_limit": 0.5}
+
+
+# ---------------------------------------------------------------- Fig. 9
+def fig9_data(n=2001, form="small", **override):
+    """z(t) of eq 27 (small-angle kink) for the Fig. 9 example.
+
+    Returns t [s], z [m], and tC, tB [s], u1 [m], v0 [m/s], plus the parameters.
+    """
+    p = dict(FIG9, **override)
+    kp = wr.kink_params(p["v"], p["gamma"], p["u1"], p["R"], form=form)
+    tB = float(kp["tB"])
+    t = np.linspace(0.0, 1.25 * tB, n)
+    z = np.asarray(wr.kink_z(t, p["v"], p["gamma"], p["u1"], p["R"], form=form))
+    return {"t": t, "z": z, "tC": float(kp["tC"]), "tB": tB, "u1": p["u1"], "v0": float(kp["v0"]),
+            "d": float(kp["d"]), "params": p, "form": form}
+
+
+# --------------------------------------------------------------- Fig. 11
+def fig11_data(speed=SPEED, u0=STEP_U0, tmax=0.02, n=2001):
+    """Rigid track, wheel on a linear Hertz spring passing a step u0 (section 5).
+
+    "impact": double-point contact, eq 28 (u(0) = 0, u'(0) = v0 of eq 2);
+    "step": single-point contact, spring-base step u0 (eq 31).
+    Each is a dict of u [m], u_dot [m/s], F [N] (compression positive,
+    F = k_H (z - u)); plus t [s], v0 [m/s], kH [N/m], omega_H [rad/s] and the
+    amplitudes of eqs 29, 30, 32, 33 (33 corrected: k_H u0).
+    """
+    w = wr.Wheel()
+    R, m, kH = _R(), float(w.mass), float(w.kH)
+    t = np.linspace(0.0, tmax, n)
+    v0 = float(wr.step_v0(speed, u0, R))
+    u, ud, F = wr.rigid_impact(t, v0, mass=m, kH=kH)
+    su, sud, sF = wr.rigid_step(t, u0, mass=m, kH=kH)
+    amp = {k: float(v) for k, v in wr.rigid_amplitudes(speed, u0, R, mass=m, kH=kH).items()}
+    return {"t": t, "impact": {"u": u, "u_dot": ud, "F": F}, "step": {"u": su, "u_dot": sud, "F": sF},
+            "v0": v0, "kH": kH, "mass": m, "omega_H": math.sqrt(kH / m), "u0": u0, "speed": speed,
+            "amplitudes": amp}
+
+
+# --------------------------------------------------------------- Fig. 13
+def fig13_data(omega_max=1500.0, n=6001, sigma=FIG13_SIGMA, zoom=1.0, **override):
+    """Z(s) of eq 50 on s = sigma + i omega for the Fig. 9 parameters.
+
+    (The paper says "the parameters of Fig. 8": Fig. 8 has none; Fig. 9's are meant.)
+    Returns omega [rad/s] on [-omega_max, omega_max], Z [m s] (eq 50 as printed,
+    ``wr.Z_eq50``) and Z_stable (the cancellation-free ``wr.kink_Z``); omega_zoom, Z_zoom on
+    [-zoom, zoom] (the peak Z ~ u1/s near s = sigma has width sigma); sigma.
+    """
+    p = dict(FIG9, **override)
+    args = (p["v"], p["gamma"], p["u1"], p["R"])
+    om = np.linspace(-omega_max, omega_max, n)
+    omz = np.linspace(-zoom, zoom, 801)
+    Z = np.asarray(wr.Z_eq50(sigma + 1j * om, *args))
+    Zs = np.asarray(wr.kink_Z(sigma + 1j * om, *args, form="small"))
+    Zz = np.asarray(wr.kink_Z(sigma + 1j * omz, *args, form="small"))
+    return {"omega": om, "Z": Z, "Z_stable": Zs, "omega_zoom": omz, "Z_zoom": Zz, "sigma": sigma, "params": p}
+
+
+# ---------------------------------------------------------- Figs. 15-17
+def history_windows(irregularity, contact="double", speed=SPEED, short=SHORT, long=LONG,
+                    n_short=2001, n_long=10001, outputs=("F", "u", "w0")):
+    """Contact-force histories on the short and long windows of Figs. 15-17.
+
+    Returns {"short": History, "long": History}.
+    """
+    ts = np.linspace(short[0], short[1], n_short)
+    tl = np.linspace(long[0], long[1], n_long)
+    return {"short": wr.contact_force(ts, irregularity, speed=speed, contact=contact, outputs=outputs),
+            "long": wr.contact_force(tl, irregularity, speed=speed, contact=contact, outputs=outputs)}
+
+
+def fig15_data(**kw):
+    """Step u0 = 1 mm, transient double-point contact (impact, v0 of eq 2)."""
+    R = _R()
+    d = history_windows(wr.Step(STEP_U0), "double", **kw)
+    d.update(tB=float(wr.step_tB(SPEED, STEP_U0, R)), v0=float(wr.step_v0(SPEED, STEP_U0, R)))
+    return d
+
+
+def fig16_data(**kw):
+    """Step u0 = 1 mm, continuous single-point contact (v0 = 0)."""
+    d = history_windows(wr.Step(STEP_U0), "single", **kw)
+    d.update(tB=float(wr.step_tB(SPEED, STEP_U0, _R())), v0=0.0)
+    return d
+
+
+SHORT17 = (0.0, 0.02)   # s: Fig. 17's short window must contain t_C = 0.011 s
+
+
+def fig17_data(**kw):
+    """Kink gamma = 0.01 rad, u1 = 2.5 mm, small-angle form (eqs 26-27), with impact.
+
+    The short window is [0, 0.02] s (``SHORT17``) so that t_C = 0.0112 s is inside it."""
+    kw.setdefault("short", SHORT17)
+    d = history_windows(wr.Kink(KINK_GAMMA, KINK_U1, form="small"), "double", **kw)
+    kp = wr.kink_params(SPEED, KINK_GAMMA, KINK_U1, _R(), form="small")
+    d.update(tC=float(kp["tC"]), tB=float(kp["tB"]), v0=float(kp["v0"]))
+    return d
+
+
+# --------------------------------------------------------------- Fig. 18
+def fig18_data(omega_max=3000.0, n=3001, sigma=1.0):
+    """Imaginary parts of the poles k1..k4 = (+-1 +-i) k0 of the integrand (42) (Appendix A).
+
+    k0 = q(s)^(1/4)/sqrt(2) with s = sigma + i omega (``wr.rail_root``; plain s^2,
+    the erratum of eqs 55-57 corrected).  Returns omega [rad/s], k0 and a dict
+    k of the four poles [1/m], the cut-off w_c [rad/s].
+    """
+    tr = wr.Track()
+    om = np.linspace(-omega_max, omega_max, n)
+    s = sigma + 1j * om
+    k0 = np.asarray(wr.rail_root(s, tr.EI, tr.rhoA, tr.kf)) / math.sqrt(2.0)
+    k = {"k1": (1 + 1j) * k0, "k2": (-1 - 1j) * k0, "k3": (1 - 1j) * k0, "k4": (-1 + 1j) * k0}
+    return {"omega": om, "k0": k0, "k": k, "sigma": sigma, "omega_c": float(tr.cutoff)}
+
+
+# ------------------------------------------------------- derived numbers
+def step_min_force(tmax=LONG[1], n=20001, refine=401, speed=SPEED, u0=STEP_U0):
+    """Most negative contact force after the step impact on [0, tmax] s.
+
+    A grid search refined around the grid minimum.  Returns (F_min [N], t_min [s]).
+    The trapped mode is undamped, so the minima of successive trapped-mode cycles
+    differ by less than 0.02 %: the value is well defined, the time of the global
+    minimum is not (it may be any of the later cycles).
+    """
+    t = np.linspace(0.0, tmax, n)
+    F = wr.contact_force(t, wr.Step(u0), speed=speed, outputs="F").F
+    i = int(np.argmin(F))
+    dt = t[1] - t[0]
+    tl = np.linspace(max(0.0, t[i] - dt), min(tmax, t[i] + dt), refine)
+    Fl = wr.contact_force(tl, wr.Step(u0), speed=speed, outputs="F").F
+    j = int(np.argmin(Fl))
+    return float(Fl[j]), float(tl[j])
+
+
+def kink_slope_jump(h=1e-6, speed=SPEED, gamma=KINK_GAMMA, u1=KINK_U1):
+    """Jump of dF/dt at t_C for the small-angle kink, from one-sided differences of F(t).
+
+    z'(t) drops from alpha = gamma v to beta = gamma v/2 at t_C (eq 27); u and w0 have
+    continuous slopes, so F' jumps by k_H (beta - alpha).  Returns
+    (measured [N/s], expected [N/s], t_C [s]).
+    """
+    kp = wr.kink_params(speed, gamma, u1, _R(), form="small")
+    tC = float(kp["tC"])
+    t = tC + h * np.array([-2.0, -1.0, 1.0, 2.0])
+    t = np.concatenate([t, [tC]])
+    F = wr.contact_force(t, wr.Kink(gamma, u1, "small"), speed=speed, outputs="F").F
+    F0 = float(F[4])  # second-order one-sided differences about F(t_C)
+    left = (3 * F0 - 4 * F[1] + F[0]) / (2 * h)
+    right = (-3 * F0 + 4 * F[2] - F[3]) / (2 * h)
+    expected = float(wr.Wheel().kH) * float(kp["beta"] - kp["alpha"])
+    return float(right - left), expected, tC
+
+
+def trapped_mode_from_history(t0=0.1, t1=0.2, n=20001, speed=SPEED, u0=STEP_U0):
+    """Angular frequency [rad/s] of the late oscillation after the step impact, from the
+    zero crossings of F(t) on [t0, t1] (an independent check of the root of D(i w))."""
+    t = np.linspace(t0, t1, n)
+    F = wr.contact_force(t, wr.Step(u0), speed=speed, outputs="F").F
+    i = np.nonzero(np.signbit(F[:-1]) != np.signbit(F[1:]))[0]
+    tz = t[i] - F[i] * (t[i + 1] - t[i]) / (F[i + 1] - F[i])
+    if tz.size < 3:
+        return float("nan")
+    half = np.polyfit(np.arange(tz.size), tz, 1)[0]
+    return float(np.pi / half)
+
+
+# ---------------------------------------------------------------- sweeps
+def _chunks(n, k):
+    k = max(1, min(int(k), n))
+    edges = np.linspace(0, n, k + 1).round().astype(int)
+    return [slice(a, b) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+
+
+def sweep_step_peaks(speeds, heights, t=None, contact="double", chunks=4, progress=None):
+    """Peak contact forces for a step, swept over speed x step height.
+
+    speeds [m/s] (1-D), heights [m] (1-D).  Each chunk of speeds is one broadcast
+    ``contact_force`` call over (speed, height, t).  ``progress(done, total)`` is called
+    after each chunk.  Returns dict of arrays of shape (len(speeds), len(heights)):
+    max_abs [N] (max |F|), min [N] (most negative F), max [N].
+    """
+    speeds = np.asarray(speeds, float).ravel()
+    heights = np.asarray(heights, float).ravel()
+    t = np.linspace(0.0, 0.1, 5001) if t is None else np.asarray(t, float)
+    out = {k: np.empty((speeds.size, heights.size)) for k in ("max_abs", "min", "max")}
+    parts = _chunks(speeds.size, chunks)
+    for i, sl in enumerate(parts):
+        F = wr.contact_force(t, wr.Step(heights), speed=speeds[sl, None], contact=contact, outputs="F").F
+        out["max_abs"][sl] = np.max(np.abs(F), axis=-1)
+        out["min"][sl] = np.min(F, axis=-1)
+        out["max"][sl] = np.max(F, axis=-1)
+        if progress is not None:
+            progress(i + 1, len(parts))
+    return out
+
+
+def sweep_kink_peaks(gammas, u1=KINK_U1, speeds=(SPEED,), t=None, contact="double", form="small"):
+    """Peak contact forces for a kink swept over gamma [rad] (and speeds [m/s]).
+
+    Returns dict of arrays of shape (len(speeds), len(gammas)): max_abs, min, max [N].
+    """
+    gammas = np.asarray(gammas, float).ravel()
+    speeds = np.asarray(speeds, float).ravel()
+    t = np.linspace(0.0, 0.1, 5001) if t is None else np.asarray(t, float)
+    F = wr.contact_force(t, wr.Kink(gammas, u1, form), speed=speeds[:, None], contact=contact, outputs="F").F
+    return {"max_abs": np.max(np.abs(F), -1), "min": np.min(F, -1), "max": np.max(F, -1)}
+
+
+# ----------------------------------------------------------------- table
+class Row(NamedTuple):
+    """One line of the paper table: quantity (with unit), the paper's value as printed,
+    the computed value (a number), and a note."""
+
+    quantity: str
+    paper: str
+    computed: object
+    note: str
+
+
+def paper_numbers():
+    """The computed numbers behind ``paper_table`` as a dict (SI units)."""
+    w, tr = wr.Wheel(), wr.Track()
+    R, Q = float(w.R), float(w.Q)
+    kH = float(wr.hertz_stiffness())
+    Fmin, tmin = step_min_force()
+    jump, jump_expected, tC = kink_slope_jump()
+    tk = np.linspace(0.0, LONG[1], 20001)
+    Fk = wr.contact_force(tk, wr.Kink(KINK_GAMMA, KINK_U1, "small"), speed=SPEED, outputs="F").F
+    p = complex(wr.contact_resonance())
+    return {
+        "kH_eq53": kH,
+        "kH_eq54": float(np.cbrt(3e22 * Q)),
+        "eq54_coefficient": kH ** 3 / Q,
+        "tB": float(wr.step_tB(SPEED, STEP_U0, R)),
+        "tC": tC,
+        "tC_slope_jump": jump,
+        "tC_slope_jump_expected": jump_expected,
+        "omega_c": float(wr.cutoff_frequency(tr.rhoA, tr.kf)),
+        "trapped_mode": float(wr.trapped_mode()),
+        "trapped_mode_history": trapped_mode_from_history(),
+        "step_F_min": Fmin,
+        "step_t_min": tmin,
+        "kink_F_min": float(Fk.min()),
+        "kink_t_min": float(tk[np.argmin(Fk)]),
+        "Q": Q,
+        "contact_resonance": p,
+        "contact_resonance_D": abs(complex(wr.D(p))),
+    }
+
+
+def paper_table(numbers=None):
+    """Rows (quantity, paper's value as printed, computed value, note) for the paper's numbers."""
+    n = paper_numbers() if numbers is None else numbers
+    p = n["contact_resonance"]
+    return [
+        Row("k_H [N/m] (eq 53)", "cbrt(3e22 Q) = 1.500e9 (eq 54)", n["kH_eq53"],
+            f"eq 54 rounds the coefficient {n['eq54_coefficient']:.4g} to 3e22: eq 54 is "
+            f"{100 * (n['kH_eq54'] / n['kH_eq53'] - 1):.2f} % high; the code uses eq 53"),
+        Row("t_B [s] (eq 7, step u0 = 1 mm)", "0.0014", n["tB"],
+            "sqrt(2 R u0)/v; end of the step excitation in Figs. 15 and 16"),
+        Row("t_C [s] (eq 27, kink gamma = 0.01, u1 = 2.5 mm)", "0.011", n["tC"],
+            "end of the kink's first ramp, visible in Fig. 17: dF/dt jumps by "
+            f"{n['tC_slope_jump']:.4g} N/s there (k_H (beta - alpha) = {n['tC_slope_jump_expected']:.4g})"),
+        Row("rail cut-off w_c [rad/s]", "940", n["omega_c"], "sqrt(k_f / (rho A))"),
+        Row("trapped mode [rad/s] (root of D(i w))", "190 (estimated)", n["trapped_mode"],
+            f"zero crossings of F(t) on [0.1, 0.2] s give {n['trapped_mode_history']:.2f} rad/s; "
+            "below w_c, undamped"),
+        Row("min F after the step impact [N], t in [0, 0.2] s", "< -500e3 ('larger than 500 kN')",
+            n["step_F_min"],
+            f"at t = {n['step_t_min']:.4f} s; successive trapped-mode minima agree within 0.02 %; "
+            f"below -Q = {-n['Q']:.4g} N: loss of contact in reality"),
+        Row("min F after the kink impact [N], t in [0, 0.2] s", "> -112.5e3 ('no loss of contact')",
+            n["kink_F_min"], f"at t = {n['kink_t_min']:.4f} s; above -Q, so the wheel keeps contact"),
+        Row("contact-resonance pole [1/s]", "(not given)", p,
+            f"strongly damped pole of the continued D(s) above the cut (|D(p)| = {n['contact_resonance_D']:.1e} m/N); "
+            f"decays as exp({p.real:.0f} t)"),
+    ]
+
+
+def _fmt(x):
+    if isinstance(x, complex):
+        return f"{x.real:.6g} {'+' if x.imag >= 0 else '-'} {abs(x.imag):.6g}i"
+    if isinstance(x, (float, int, np.floating)):
+        return f"{float(x):.6g}"
+    return str(x)
+
+
+def format_table(rows):
+    """Aligned plain-text columns."""
+    head = ("quantity", "paper", "computed", "note")
+    cells = [head] + [(r[0], r[1], _fmt(r[2]), r[3]) for r in rows]
+    w = [max(len(c[i]) for c in cells) for i in range(3)]
+    lines = []
+    for k, c in enumerate(cells):
+        lines.append("  ".join(c[i].ljust(w[i]) for i in range(3)) + "  " + c[3])
+        if k == 0:
+            lines.append("  ".join("-" * w[i] for i in range(3)) + "  " + "-" * 4)
+    return "\n".join(lines)
+
+
+def table_csv(rows):
+    """CSV text (header quantity,paper,computed,note); computed with full precision."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    wri = csv.writer(buf, lineterminator="\n")
+    wri.writerow(["quantity", "paper", "computed", "note"])
+    for r in rows:
+        c = r[2]
+        c = repr(complex(c)).strip("()") if isinstance(c, complex) else repr(float(c))
+        wri.writerow([r[0], r[1], c, r[3]])
+    return buf.getvalue()
+
+
+def table_markdown(rows):
+    """A Markdown table."""
+    def esc(s):
+        return str(s).replace("|", "\\|")
+
+    lines = ["| quantity | paper | computed | note |", "|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {esc(r[0])} | {esc(r[1])} | {esc(_fmt(r[2]))} | {esc(r[3])} |")
+    return "\n".join(lines) + "\n"
