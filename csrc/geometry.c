@@ -20,7 +20,8 @@ double wrc_step_tB(double v, double u0, double R) { return sqrt(2.0 * R * u0) / 
 double wrc_step_z(double t, double v, double u0, double R)
 {
     double tB = wrc_step_tB(v, u0, R);
-    if (!(t > 0.0)) return (t == 0.0) ? 0.0 : (isnan(t) ? t : 0.0);
+    if (isnan(t) || isnan(tB) || isnan(u0)) return NAN;
+    if (!(t > 0.0)) return 0.0;
     return (t < tB) ? u0 * t / tB : u0;
 }
 

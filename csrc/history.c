@@ -80,6 +80,7 @@ wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int 
         int lev = (i == 0) ? level : (level < 3 ? level + 1 : level - 1);
         wrc_window_spec sp = {ws->tmin, tmax, 0.0, omega_max, 0.0, lev};
         if (wrc_window_plan(&sp, &ws->win[i])) goto fail;
+        if (ws->win[i].n > ((size_t)1 << 24)) goto fail; /* 16M nodes x 6 arrays = 1.6 GB: refuse */
         if (ws->win[i].n > ws->cap) ws->cap = ws->win[i].n;
     }
     for (int i = 0; i < ws->nwin; i++) {

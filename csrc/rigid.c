@@ -1,19 +1,22 @@
 /* rigid.c -- wheel on a linear Hertz spring on a rigid rail, eqs 28-33.
  * The suspension is ignored there, as in the paper.  w_H = sqrt(kH/mw)
- * [rad/s]; t [s] (t < 0 gives 0: at rest before the event). */
+ * [rad/s]; t [s] (t < 0 gives 0: at rest before the event; NaN in, NaN out). */
 #include <math.h>
 #include "wrcontact.h"
+
+/* t < 0: at rest, but NaN parameters still give NaN (the NumPy convention). */
+static double rest(double mw, double kH, double a) { return (isnan(mw) || isnan(kH) || isnan(a)) ? NAN : 0.0; }
 
 /* Eq 28: m u'' + kH u = m v0 delta(t): u = (v0/wH) sin(wH t). */
 double wrc_rigid_impact_u(double t, double mw, double kH, double v0)
 {
     double wH = sqrt(kH / mw);
-    return (t < 0.0) ? 0.0 : v0 / wH * sin(wH * t);
+    return (t < 0.0) ? rest(mw, kH, v0) : v0 / wH * sin(wH * t);
 }
 double wrc_rigid_impact_udot(double t, double mw, double kH, double v0)
 {
     double wH = sqrt(kH / mw);
-    return (t < 0.0) ? 0.0 : v0 * cos(wH * t);
+    return (t < 0.0) ? rest(mw, kH, v0) : v0 * cos(wH * t);
 }
 /* F = kH (0 - u) = -v0 sqrt(kH mw) sin(wH t): in tension after the impact in
  * the linear model (the paper's Fig. 11 plots kH u, the opposite sign). */
@@ -25,18 +28,18 @@ double wrc_rigid_impact_F(double t, double mw, double kH, double v0)
 double wrc_rigid_step_u(double t, double mw, double kH, double u0)
 {
     double wH = sqrt(kH / mw);
-    return (t < 0.0) ? 0.0 : u0 * (1.0 - cos(wH * t));
+    return (t < 0.0) ? rest(mw, kH, u0) : u0 * (1.0 - cos(wH * t));
 }
 double wrc_rigid_step_udot(double t, double mw, double kH, double u0)
 {
     double wH = sqrt(kH / mw);
-    return (t < 0.0) ? 0.0 : u0 * wH * sin(wH * t);
+    return (t < 0.0) ? rest(mw, kH, u0) : u0 * wH * sin(wH * t);
 }
 /* F = kH (u0 - u) = kH u0 cos(wH t). */
 double wrc_rigid_step_F(double t, double mw, double kH, double u0)
 {
     double wH = sqrt(kH / mw);
-    return (t < 0.0) ? 0.0 : kH * u0 * cos(wH * t);
+    return (t < 0.0) ? rest(mw, kH, u0) : kH * u0 * cos(wH * t);
 }
 /* Eq 29 [m]. */
 double wrc_rigid_amp_u_impact(double v, double u0, double R, double mw, double kH)

@@ -4,9 +4,11 @@
  * Pointwise formulas are NumPy ufuncs built from one generic inner loop that
  * reads the arguments of each element into a small array of doubles or
  * complex numbers and calls an adapter; the numerics live in csrc/.  Loops
- * run without the GIL (NumPy releases it for numeric dtypes).  Invalid
- * values give NaN in the raw ufuncs; the Python layer (wrcontact/model.py)
- * validates inputs first and raises ValueError naming the parameter.
+ * run without the GIL (NumPy releases it for numeric dtypes).  The raw
+ * ufuncs do no checking: NaN in gives NaN out, but out-of-domain values are
+ * not detected (e.g. track_a(-1, -1) is 1).  The Python layer
+ * (wrcontact/model.py) validates inputs first and raises ValueError naming
+ * the parameter and its range.
  *
  * Array functions (histories, sweeps, inverse-transform sums) release the
  * GIL around the C loops and check for KeyboardInterrupt between blocks.
@@ -724,15 +726,21 @@ done:
     return r;
 }
 
-/* qawf(func, sigma, t, epsabs, limit) -> f, abserr   (func: complex -> complex, with the GIL) */
+/* qawf(func, sigma, t, epsabs, split, limit[, budget]) -> f, abserr, ok   (func: complex -> complex, with
+ * the GIL); with a budget > 0 of evaluations, running out gives (nan, inf, 0). */
 typedef struct {
     PyObject *func;
     int failed;
+    Py_ssize_t calls, budget; /* evaluations so far, and the most allowed (budget exhausted: failed = 2) */
 } pycb_t;
 
 static int py_lfunc(const double complex *s, double complex *out, size_t n, void *ctx)
 {
     pycb_t *cb = ctx;
+    if (cb->budget > 0 && (cb->calls += (Py_ssize_t)n) > cb->budget) {
+        cb->failed = 2;
+        return 1;
+    }
     for (size_t i = 0; i < n; i++) {
         PyObject *arg = PyComplex_FromDoubles(creal(s[i]), cimag(s[i]));
         PyObject *r = arg ? PyObject_CallOneArg(cb->func, arg) : NULL;
@@ -757,8 +765,8 @@ static PyObject *py_qawf(PyObject *self, PyObject *args)
     (void)self;
     PyObject *func;
     double sigma, t, epsabs, split;
-    Py_ssize_t limit;
-    if (!PyArg_ParseTuple(args, "Oddddn", &func, &sigma, &t, &epsabs, &split, &limit)) return NULL;
+    Py_ssize_t limit, budget = 0;
+    if (!PyArg_ParseTuple(args, "Oddddn|n", &func, &sigma, &t, &epsabs, &split, &limit, &budget)) return NULL;
     if (!PyCallable_Check(func)) {
         PyErr_SetString(PyExc_TypeError, "func must be callable");
         return NULL;
@@ -767,9 +775,10 @@ static PyObject *py_qawf(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "limit must be in [10, 1e6]");
         return NULL;
     }
-    pycb_t cb = {func, 0};
+    pycb_t cb = {func, 0, 0, budget};
     double f = 0, e = 0;
     int st = wrc_bromwich_qawf(py_lfunc, &cb, sigma, t, epsabs, (size_t)limit, split, &f, &e);
+    if (cb.failed == 2) return Py_BuildValue("ddi", NAN, INFINITY, 0); /* evaluation budget exhausted */
     if (cb.failed) return NULL;
     if (st && st != WRC_EACCURACY) return status_error(st, "qawf (t > 0, epsabs > 0, split >= 0)");
     return Py_BuildValue("ddi", f, e, st == WRC_OK);

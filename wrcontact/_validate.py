@@ -10,7 +10,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["real", "complex_", "positive", "nonnegative", "in_range", "times"]
+__all__ = ["real", "complex_", "positive", "nonnegative", "nonzero", "in_range", "times", "integer"]
 
 
 def _as_array(name, x, kind):
@@ -22,6 +22,11 @@ def _as_array(name, x, kind):
         raise TypeError(f"{name} must be a number or an array of numbers: {exc}") from None
     if a.dtype == object or a.dtype.kind not in "biufc":
         raise TypeError(f"{name} must be numeric, got dtype {a.dtype}")
+    if a.dtype.kind == "b":
+        raise TypeError(f"{name} must be a number, not a boolean (got dtype {a.dtype})")
+    if (a.dtype.kind == "f" and a.dtype.itemsize > 8) or (a.dtype.kind == "c" and a.dtype.itemsize > 16):
+        raise TypeError(f"{name} must be float64 or complex128 (the core is double precision), got dtype "
+                        f"{a.dtype}: convert it explicitly")
     if kind == "real":
         if a.dtype.kind == "c":
             raise TypeError(f"{name} must be real, got a complex value")
@@ -33,18 +38,35 @@ def _as_array(name, x, kind):
     return a
 
 
+def _compact(a):
+    """The distinct elements of a broadcast view (axes of stride 0 reduced to length 1), so
+    that checking np.broadcast_to(x, (10**9,)) costs what checking x costs."""
+    if a.ndim == 0 or 0 not in a.strides:
+        return a
+    return a[tuple(slice(0, 1) if st == 0 else slice(None) for st in a.strides)]
+
+
 def real(name, x):
     """``x`` as a float64 array; finite, non-empty."""
     a = _as_array(name, x, "real")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite (got {_first_bad(a, ~np.isfinite(a))})")
+    c = _compact(a)
+    if not np.all(np.isfinite(c)):
+        raise ValueError(f"{name} must be finite (got {_first_bad(c, ~np.isfinite(c))})")
     return a
 
 
 def complex_(name, x):
     a = _as_array(name, x, "complex")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite (got {_first_bad(a, ~np.isfinite(a))})")
+    c = _compact(a)
+    if not np.all(np.isfinite(c)):
+        raise ValueError(f"{name} must be finite (got {_first_bad(c, ~np.isfinite(c))})")
+    return a
+
+
+def nonzero(name, a, why=""):
+    c = _compact(np.asarray(a))
+    if np.any(c == 0):
+        raise ValueError(f"{name} must be nonzero{why}")
     return a
 
 
@@ -55,21 +77,27 @@ def _first_bad(a, mask):
 
 def positive(name, x, unit=""):
     a = real(name, x)
-    if not np.all(a > 0):
-        raise ValueError(f"{name} must be > 0{_u(unit)} (got {_first_bad(a, ~(a > 0))})")
+    c = _compact(a)
+    if not np.all(c > 0):
+        raise ValueError(f"{name} must be > 0{_u(unit)} (got {_first_bad(c, ~(c > 0))})")
     return a
 
 
 def nonnegative(name, x, unit=""):
     a = real(name, x)
-    if not np.all(a >= 0):
-        raise ValueError(f"{name} must be >= 0{_u(unit)} (got {_first_bad(a, ~(a >= 0))})")
+    c = _compact(a)
+    if not np.all(c >= 0):
+        raise ValueError(f"{name} must be >= 0{_u(unit)} (got {_first_bad(c, ~(c >= 0))})")
     return a
 
 
 def in_range(name, x, lo, hi, lo_open=True, hi_open=True, unit="", what=None):
     """Check lo < x < hi (or <= per the flags); ``lo``/``hi`` may be arrays."""
     a = real(name, x)
+    if np.ndim(lo) == 0 and np.ndim(hi) == 0:
+        a_full, a = a, _compact(a)
+    else:
+        a_full = a
     lo_ok = (a > lo) if lo_open else (a >= lo)
     hi_ok = (a < hi) if hi_open else (a <= hi)
     ok = np.broadcast_to(lo_ok & hi_ok, np.broadcast(a, lo, hi).shape)
@@ -78,17 +106,19 @@ def in_range(name, x, lo, hi, lo_open=True, hi_open=True, unit="", what=None):
         rb = ")" if hi_open else "]"
         rng = what or f"{lb}{_fmt(lo)}, {_fmt(hi)}{rb}"
         bad = np.broadcast_to(a, ok.shape)[~ok].ravel()[0]
-        raise ValueError(f"{name} must be in {rng}{_u(unit)} (got {bad})")
-    return a
+        unit_txt = f" [{unit}]" if unit else ""
+        raise ValueError(f"{name}{unit_txt} must be in {rng} (got {bad})")
+    return a_full
 
 
 def times(name, t):
     """Times [s]: finite, >= 0 (the wheel reaches the irregularity at t = 0)."""
     a = real(name, t)
-    if not np.all(a >= 0):
+    c = _compact(a)
+    if not np.all(c >= 0):
         raise ValueError(
             f"{name} must be >= 0 s: t = 0 is the moment the wheel reaches the irregularity and the "
-            f"response is zero before it (got {_first_bad(a, ~(a >= 0))})"
+            f"response is zero before it (got {_first_bad(c, ~(c >= 0))})"
         )
     return a
 

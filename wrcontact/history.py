@@ -6,6 +6,7 @@ window contour shared by every time point and every parameter set of a sweep.
 """
 from __future__ import annotations
 
+import math
 import os
 import warnings
 from dataclasses import dataclass
@@ -118,6 +119,10 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         raise TypeError("irregularity must be a Step, Kink or PiecewiseLinear")
     track = Track() if track is None else track
     wheel = Wheel() if wheel is None else wheel
+    if not isinstance(track, Track):
+        raise TypeError(f"track must be a wrcontact.Track, not {type(track).__name__}")
+    if not isinstance(wheel, Wheel):
+        raise TypeError(f"wheel must be a wrcontact.Wheel, not {type(wheel).__name__}")
     if isinstance(outputs, str):
         outputs = (outputs,)
     for o in outputs:
@@ -134,15 +139,32 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     R = np.asarray(wheel.R, float)
     irregularity.check(R)
 
-    tau, c, d = irregularity.terms(v, R)
-    v0 = irregularity.v0(v, R) if contact == "double" else np.zeros(np.shape(tau)[:-1])
+    # shapes and sizes first, before anything of size N or nt is built
+    named = {"speed": np.shape(v), "wheel.R": np.shape(R)}
+    named.update({f"irregularity.{k}": np.shape(getattr(irregularity, k))
+                  for k in ("u0", "gamma", "u1", "v0_value") if hasattr(irregularity, k)})
+    named.update({"track.EI": np.shape(track.EI), "track.rhoA": np.shape(track.rhoA),
+                  "track.kf": np.shape(track.kf), "wheel.mass": np.shape(wheel.mass),
+                  "wheel.ksusp": np.shape(wheel.ksusp), "wheel.kH": np.shape(wheel.kH)})
+    try:
+        pshape = np.broadcast_shapes(*named.values())
+    except ValueError:
+        raise ValueError("sweep parameters do not broadcast together: "
+                         + ", ".join(f"{k} {s}" for k, s in named.items() if s)) from None
+    n_sets = math.prod(pshape)
+    nvals = n_sets * t.size * len(outputs) * (2 if error else 1)
+    if nvals > 2 ** 28 or t.size > 2 ** 28:  # 2 GB of results
+        raise MemoryError(f"result would hold {nvals:.3g} values ({n_sets:.3g} parameter sets x {t.size:.3g} "
+                          f"times x {len(outputs)} outputs); split the sweep")
+
+    tau, c, d, v0 = irregularity._terms_v0(v, R)
+    if contact == "single":
+        v0 = np.zeros(np.shape(tau)[:-1])
     sysp = (track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH)
     shape = np.broadcast_shapes(np.shape(tau)[:-1], np.shape(v0), *[np.shape(p) for p in sysp])
     K = np.shape(tau)[-1]
     N = int(np.prod(shape, dtype=np.int64)) if shape else 1
     nt = t.size
-    if N * nt * len(outputs) > 2 ** 31:
-        raise MemoryError(f"result would hold {N * nt * len(outputs):.3g} values; split the sweep")
     params = np.stack([np.broadcast_to(np.asarray(p, float), shape).ravel() for p in sysp], -1)
     tau = np.broadcast_to(tau, shape + (K,)).reshape(N, K)
     c = np.broadcast_to(c, shape + (K,)).reshape(N, K)
@@ -155,8 +177,9 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     d = np.take_along_axis(d, order, 1)
 
     tf = t.ravel()
-    tord = np.argsort(tf, kind="stable")
-    ts = np.ascontiguousarray(tf[tord])
+    presorted = tf.size < 2 or bool(np.all(tf[1:] >= tf[:-1]))
+    tord = None if presorted else np.argsort(tf, kind="stable")
+    ts = np.ascontiguousarray(tf if presorted else tf[tord])
     tmax = float(ts[-1])
     omega_max = float(np.max(np.sqrt(params[:, 2] / params[:, 1])))
     codes = [OUTPUTS[o] for o in outputs]
@@ -166,10 +189,19 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         x[:] = _initial_values(params, tau, c, d, v0, codes, ts)
         nodes = 0
     else:
+        if 0.5 * tmax * omega_max > 2 ** 24:
+            raise ValueError(f"tmax * omega_max = {tmax * omega_max:.3g} is too large for one window contour "
+                             "(more than 16M nodes): split t into shorter windows")
         x, err, nodes = _core.history_batch(ts, params, tau, c, d, v0, codes, tmax, omega_max, level,
                                             int(bool(error)), threads)
-    inv = np.empty_like(tord)
-    inv[tord] = np.arange(nt)
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"the inversion is not finite for tmax = {tmax:g} s, omega_max = {omega_max:g} rad/s "
+                             "(times outside the representable range): rescale t")
+    if presorted:
+        inv = slice(None)
+    else:
+        inv = np.empty_like(tord)
+        inv[tord] = np.arange(nt)
     res = {}
     errs = {} if error else None
     for i, name in enumerate(outputs):

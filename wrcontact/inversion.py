@@ -38,6 +38,7 @@ from .history import AccuracyWarning
 __all__ = ["invert", "invert_delayed", "AccuracyError", "WINDOW_RATIO"]
 
 WINDOW_RATIO = 2000.0
+QAWF_BUDGET = 20000  # transform evaluations per time point for "qawf" before it gives up
 
 
 class AccuracyError(ValueError):
@@ -248,9 +249,10 @@ def _qawf(func, t, sigma_max, omega_max, tol):
     e = np.empty_like(t)
     for i, ti in enumerate(t):
         # absolute tolerance for the integral: tol times an estimate of the scale of f
-        scale = abs(scalar(sigma + 1.0 / ti)) / ti if i == 0 else max(abs(f[:i]).max(), 1e-300)
+        prev = np.abs(f[:i])[np.isfinite(f[:i])]
+        scale = max(prev.max(), 1e-300) if prev.size else abs(scalar(sigma + 1.0 / ti)) / ti
         f[i], e[i], ok = _core.qawf(scalar, sigma, ti, max(0.1 * tol * scale * np.exp(-sigma * ti), 1e-300),
-                                    split, 5000)
-        if not ok:
-            e[i] = max(e[i], abs(f[i]))  # GSL could not reach the tolerance: say so
+                                    split, 1000, QAWF_BUDGET)
+        if not ok:  # GSL could not reach the tolerance, or the budget ran out: say so
+            e[i] = np.inf if not np.isfinite(f[i]) else max(e[i], abs(f[i]))
     return f, e

@@ -6,12 +6,23 @@ models in the analysis of dynamic wheel-rail contact for short-length rail
 irregularities".  SI units throughout.  All functions broadcast their
 arguments like NumPy ufuncs, accept ``out=`` where they wrap a single ufunc,
 and return NumPy scalars for scalar input.  Invalid input raises
-``ValueError`` naming the parameter and its range (the raw ufuncs in
-``wrcontact._core`` return NaN instead, and do no checking).
+``ValueError`` (``TypeError`` for a wrong type) naming the parameter and its
+range; arguments that do not broadcast together raise ``ValueError`` naming
+them and their shapes; a result that would not be finite (a singularity of the
+formula hit exactly, or overflow) raises ``ValueError`` instead of returning
+inf or NaN.
+
+The raw ufuncs in ``wrcontact._core`` do no checking.  Their contract is the
+NumPy one: a NaN in an input gives NaN in the output (complex NaN for complex
+outputs, a negative code for ``classify``); out-of-domain values are not
+detected and give NaN or a meaningless number.
 """
 from __future__ import annotations
 
+import functools
+import inspect
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -41,6 +52,64 @@ _REGIME_TEXT = {
     -3: "outside both: R must be finite and > 0",
     -4: "outside the small-angle form: u1/R must exceed gamma^2/2 (eq 27)",
 }
+
+
+# ------------------------------------------------------- common checks
+_NOT_ARRAYS = frozenset({"out", "form", "track", "wheel", "simplified", "require_multilinear"})
+
+
+def _all_finite(x):
+    if isinstance(x, dict):
+        return all(_all_finite(v) for v in x.values())
+    if isinstance(x, (tuple, list)):
+        return all(_all_finite(v) for v in x)
+    a = np.asarray(x)
+    return a.dtype.kind not in "fc" or bool(np.all(np.isfinite(a)))
+
+
+def _public(f):
+    """Name the arguments when they do not broadcast together, and turn a non-finite
+    result (a singularity hit exactly, or overflow) into a ValueError."""
+    sig = inspect.signature(f)
+
+    @functools.wraps(f)
+    def wrapper(*args, **kwargs):
+        try:
+            bound = sig.bind(*args, **kwargs)
+        except TypeError as exc:
+            raise TypeError(f"{f.__name__}(): {exc}") from None
+        shapes = []
+        for name, val in bound.arguments.items():
+            if name in _NOT_ARRAYS or val is None or isinstance(val, (str, bytes)):
+                continue
+            try:
+                shapes.append((name, np.shape(val)))
+            except Exception:  # ragged input: the parameter's own check reports it
+                pass
+        try:
+            np.broadcast_shapes(*(sh for _, sh in shapes))
+        except ValueError:
+            raise ValueError(f"{f.__name__}: the arguments do not broadcast together: "
+                             + ", ".join(f"{n} has shape {sh}" for n, sh in shapes)) from None
+        with np.errstate(all="ignore"):
+            result = f(*args, **kwargs)
+        if not _all_finite(result):
+            raise ValueError(f"{f.__name__}: the result is not finite for these inputs (a singularity of "
+                             "the formula, e.g. s = 0, s = +-i w_c or s = +-i sqrt(ksusp/mass), or overflow "
+                             "of the inputs' range)")
+        return result
+
+    return wrapper
+
+
+def _objects(track, wheel):
+    track = Track() if track is None else track
+    wheel = Wheel() if wheel is None else wheel
+    if not isinstance(track, Track):
+        raise TypeError(f"track must be a wrcontact.Track, not {type(track).__name__}")
+    if not isinstance(wheel, Wheel):
+        raise TypeError(f"wheel must be a wrcontact.Wheel, not {type(wheel).__name__}")
+    return track, wheel
 
 
 # ----------------------------------------------------------------- objects
@@ -120,7 +189,7 @@ class Wheel:
         if self.kH_override is not None:
             V.positive("Wheel.kH", self.kH_override, "N/m")
 
-    @property
+    @cached_property
     def kH(self):
         """Linearised Hertz stiffness [N/m] (eq 53; about 1.49e9 N/m for Table 1)."""
         if self.kH_override is not None:
@@ -143,6 +212,9 @@ class Step:
 
     u0: float = 1e-3
 
+    def __post_init__(self):
+        V.positive("Step.u0", self.u0, "m")
+
     def terms(self, v, R):
         """Delayed-term form (tau [s], c [m/s], d [m]) arrays of shape (..., 2)."""
         u0 = np.asarray(self.u0, float)
@@ -154,6 +226,14 @@ class Step:
     def v0(self, v, R):
         """Impact velocity [m/s], eq 2."""
         return step_v0(v, self.u0, R)
+
+    def _terms_v0(self, v, R):
+        """(tau, c, d, v0) from the raw ufuncs, for inputs already validated."""
+        u0 = np.asarray(self.u0, float)
+        tB = _core.step_tB(v, u0, R)
+        c = u0 / tB
+        z = np.zeros_like(c)
+        return np.stack([z, tB], -1), np.stack([c, -c], -1), np.stack([z, z], -1), _core.step_v0(v, u0, R)
 
     def check(self, R):
         V.in_range("u0", self.u0, 0.0, R, unit="m", what="(0, R) (a step must be lower than the wheel radius)")
@@ -179,6 +259,8 @@ class Kink:
     def __post_init__(self):
         if self.form not in ("small", "exact"):
             raise ValueError(f"Kink.form must be 'small' or 'exact' (got {self.form!r})")
+        V.in_range("Kink.gamma", self.gamma, 0.0, np.pi / 2, unit="rad")
+        V.positive("Kink.u1", self.u1, "m")
 
     def params(self, v, R):
         return kink_params(v, self.gamma, self.u1, R, form=self.form)
@@ -192,6 +274,14 @@ class Kink:
 
     def v0(self, v, R):
         return self.params(v, R)["v0"]
+
+    def _terms_v0(self, v, R):
+        """(tau, c, d, v0) from one evaluation of the kinematics (eqs 10-27)."""
+        p = self.params(v, R)
+        z = np.zeros_like(p["tC"])
+        tau = np.stack([z, p["tC"], p["tB"]], -1)
+        c = np.stack([p["alpha"], p["beta"] - p["alpha"], -p["beta"]], -1)
+        return tau, c, np.zeros_like(c), p["v0"]
 
     def check(self, R):
         classify(self.gamma, self.u1, R, form=self.form, require_multilinear=True)
@@ -246,7 +336,12 @@ class PiecewiseLinear:
         return tau, c, d
 
     def v0(self, v, R):
-        return np.broadcast_to(np.asarray(self.v0_value, float), np.broadcast(np.asarray(v), np.asarray(R)).shape)
+        v0 = np.asarray(self.v0_value, float)
+        return np.broadcast_to(v0, np.broadcast(np.asarray(v), np.asarray(R), v0).shape)
+
+    def _terms_v0(self, v, R):
+        tau, c, d = self.terms(v, R)
+        return tau, c, d, self.v0(v, R)
 
     def check(self, R):
         pass
@@ -256,6 +351,7 @@ class PiecewiseLinear:
 
 
 # ------------------------------------------------------- Hertz and track
+@_public
 def hertz_stiffness(E=2.1e11, nu=0.3, Q=112.5e3, R=0.46, R_rail=0.3, out=None):
     """Linearised Hertz stiffness k_H [N/m], eq 53.
 
@@ -272,6 +368,7 @@ def hertz_stiffness(E=2.1e11, nu=0.3, Q=112.5e3, R=0.46, R_rail=0.3, out=None):
     return _core.hertz_kH(E, nu, Q, R, R_rail, out=out)
 
 
+@_public
 def hertz_constant(E=2.1e11, nu=0.3, R=0.46, R_rail=0.3, out=None):
     """C_H [N/m^1.5] of the nonlinear Hertz law F = C_H delta^(3/2):
     (2/3) E (R R_rail)^(1/4) / (1 - nu^2) (equal materials, effective radius sqrt(R R_rail))."""
@@ -282,6 +379,7 @@ def hertz_constant(E=2.1e11, nu=0.3, R=0.46, R_rail=0.3, out=None):
     return _core.hertz_constant(E, nu, R, R_rail, out=out)
 
 
+@_public
 def hertz_linearised(C_H, Q, out=None):
     """Tangent stiffness [N/m] of F = C_H delta^1.5 at the load Q [N]: 1.5 C_H^(2/3) Q^(1/3)."""
     V.positive("C_H", C_H, "N/m^1.5")
@@ -289,6 +387,7 @@ def hertz_linearised(C_H, Q, out=None):
     return _core.hertz_linearised(C_H, Q, out=out)
 
 
+@_public
 def track_a(EI, rhoA, out=None):
     """a = sqrt(EI/rhoA) [m^2/s] (eq 37)."""
     V.positive("EI", EI, "N m^2")
@@ -296,6 +395,7 @@ def track_a(EI, rhoA, out=None):
     return _core.track_a(EI, rhoA, out=out)
 
 
+@_public
 def track_b(EI, kf, out=None):
     """b = sqrt(kf/EI) [1/m^2] (eq 37)."""
     V.positive("EI", EI, "N m^2")
@@ -303,6 +403,7 @@ def track_b(EI, kf, out=None):
     return _core.track_b(EI, kf, out=out)
 
 
+@_public
 def cutoff_frequency(rhoA, kf, out=None):
     """Rail cut-off frequency w_c = sqrt(kf/rhoA) [rad/s] (about 940 rad/s for Table 1)."""
     V.positive("rhoA", rhoA, "kg/m")
@@ -310,6 +411,7 @@ def cutoff_frequency(rhoA, kf, out=None):
     return _core.cutoff(rhoA, kf, out=out)
 
 
+@_public
 def track_beta(EI, kf, out=None):
     """beta = (kf/(4 EI))^(1/4) [1/m]."""
     V.positive("EI", EI, "N m^2")
@@ -317,6 +419,7 @@ def track_beta(EI, kf, out=None):
     return _core.track_beta(EI, kf, out=out)
 
 
+@_public
 def static_receptance(EI, kf, out=None):
     """Static point receptance beta/(2 kf) [m/N], the s -> 0 limit of eq 44."""
     V.positive("EI", EI, "N m^2")
@@ -331,6 +434,7 @@ def _step_checks(v, u0, R):
     V.in_range("u0", u0, 0.0, R, unit="m", what="(0, R)")
 
 
+@_public
 def step_v0(v, u0, R, out=None):
     """Impact velocity after the double-point contact at a step [m/s], eq 2: v sqrt(2 u0/R).
 
@@ -341,12 +445,14 @@ def step_v0(v, u0, R, out=None):
     return _core.step_v0(v, u0, R, out=out)
 
 
+@_public
 def step_v0_exact(v, u0, R, out=None):
     """v sin(theta) with cos(theta) = (R - u0)/R [m/s] (the exact value behind eq 2)."""
     _step_checks(v, u0, R)
     return _core.step_v0_exact(v, u0, R, out=out)
 
 
+@_public
 def step_length(u0, R, simplified=False, out=None):
     """Horizontal length a [m] of the wheel-centre arc at a step, eq 3:
     sqrt(u0 (2R - u0)), or sqrt(2 R u0) with ``simplified=True``."""
@@ -356,12 +462,14 @@ def step_length(u0, R, simplified=False, out=None):
     return f(u0, R, out=out)
 
 
+@_public
 def step_tB(v, u0, R, out=None):
     """Duration t_B = sqrt(2 R u0)/v [s] of the spring-base rise at a step, eq 7."""
     _step_checks(v, u0, R)
     return _core.step_tB(v, u0, R, out=out)
 
 
+@_public
 def step_z(t, v, u0, R, out=None):
     """Spring-base displacement z(t) [m] for the step, eqs 6-8 (0 for t < 0)."""
     V.real("t", t)
@@ -369,27 +477,31 @@ def step_z(t, v, u0, R, out=None):
     return _core.step_z(t, v, u0, R, out=out)
 
 
+@_public
 def step_Z(s, v, u0, R, out=None):
     """Laplace transform Z(s) [m s] of the step excitation (eq 49), evaluated
     without cancellation for small |s t_B|; s [1/s] complex."""
-    V.complex_("s", s)
+    V.nonzero("s", V.complex_("s", s), " (Z has a pole at s = 0)")
     _step_checks(v, u0, R)
     return _core.step_Z(s, v, u0, R, out=out)
 
 
+@_public
 def Z_eq49(s, v, u0, R, out=None):
     """Eq 49 exactly as printed (for comparison; loses digits for |s t_B| << 1)."""
-    V.complex_("s", s)
+    V.nonzero("s", V.complex_("s", s), " (Z has a pole at s = 0)")
     _step_checks(v, u0, R)
     return _core.Z_eq49(s, v, u0, R, out=out)
 
 
+@_public
 def kink_xi(gamma, out=None):
     """xi(gamma) = 1 - 2 sin(gamma/2)/sin(2 gamma) [-], eq 24; -> 1/2 as gamma -> 0."""
     V.in_range("gamma", gamma, 0.0, np.pi / 2, unit="rad")
     return _core.kink_xi(gamma, out=out)
 
 
+@_public
 def classify(gamma, u1, R, form="exact", require_multilinear=False):
     """Regime of an irregularity of angle gamma [rad] and height u1 [m] for a
     wheel of radius R [m] (eq 9; with form="small" also the restriction
@@ -432,6 +544,7 @@ def _form(form):
     return form
 
 
+@_public
 def kink_params(v, gamma, u1, R, form="small"):
     """Kinematics of the multi-linear geometry.
 
@@ -450,6 +563,7 @@ def kink_params(v, gamma, u1, R, form="small"):
     return dict(zip(("v0", "u0", "tC", "tB", "alpha", "beta", "d"), vals))
 
 
+@_public
 def kink_z(t, v, gamma, u1, R, form="small", out=None):
     """Spring-base displacement z(t) [m] of the multi-linear geometry, eq 25 (exact) or 27 (small)."""
     V.real("t", t)
@@ -458,17 +572,19 @@ def kink_z(t, v, gamma, u1, R, form="small", out=None):
     return f(t, v, gamma, u1, R, out=out)
 
 
+@_public
 def kink_Z(s, v, gamma, u1, R, form="small", out=None):
     """Z(s) [m s] of the multi-linear excitation (eq 50 for form="small"), cancellation-free."""
-    V.complex_("s", s)
+    V.nonzero("s", V.complex_("s", s), " (Z has a pole at s = 0)")
     kink_params(v, gamma, u1, R, form)
     f = _core.kink_Z_small if form == "small" else _core.kink_Z_exact
     return f(s, v, gamma, u1, R, out=out)
 
 
+@_public
 def Z_eq50(s, v, gamma, u1, R, out=None):
     """Eq 50 exactly as printed (small-angle kink)."""
-    V.complex_("s", s)
+    V.nonzero("s", V.complex_("s", s), " (Z has a pole at s = 0)")
     kink_params(v, gamma, u1, R, "small")
     return _core.Z_eq50(s, v, gamma, u1, R, out=out)
 
@@ -477,8 +593,11 @@ def _terms(tau, c, d):
     tau = V.nonnegative("tau", tau, "s")
     c = V.real("c", c)
     d = V.real("d", d)
-    if tau.ndim < 1:
+    if tau.ndim < 1 or c.ndim < 1 or d.ndim < 1:
         raise ValueError("tau, c, d must have a last (term) axis")
+    if not tau.shape[-1] == c.shape[-1] == d.shape[-1]:
+        raise ValueError(f"tau, c and d must have the same number of terms along the last axis "
+                         f"(got {tau.shape[-1]}, {c.shape[-1]}, {d.shape[-1]})")
     return tau, c, d
 
 
@@ -513,14 +632,16 @@ def _system_checks(EI, rhoA, kf, mw, ksusp, kH):
     V.positive("kH", kH, "N/m")
 
 
+@_public
 def rail_root(s, EI, rhoA, kf, out=None):
-    """q(s)^(1/4) [m^-1/2], q = s^2/a^2 + b^2, on the decaying branch and its analytic
+    """q(s)^(1/4) [1/m], q = s^2/a^2 + b^2 [1/m^4], on the decaying branch and its analytic
     continuation into Re s < 0 (cuts horizontal, left of s = +-i w_c).  k0 = q^(1/4)/sqrt(2)."""
     V.complex_("s", s)
     _track_checks(EI, rhoA, kf)
     return _core.q14(s, EI, rhoA, kf, out=out)
 
 
+@_public
 def receptance(s, EI, rhoA, kf, out=None):
     """Rail point receptance 1/(8 EI k0^3) [m/N] (eq 44 at x = 0), s [1/s] complex.
 
@@ -530,6 +651,7 @@ def receptance(s, EI, rhoA, kf, out=None):
     return _core.receptance(s, EI, rhoA, kf, out=out)
 
 
+@_public
 def receptance_x(s, x, EI, rhoA, kf, out=None):
     """Transfer receptance -W(x,s)/F(s) [m/N] at distance x [m] from the load (eq 44)."""
     V.complex_("s", s)
@@ -542,63 +664,70 @@ def _sys_args(track, wheel):
     return (track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH)
 
 
+@_public
 def D(s, track=None, wheel=None, out=None):
     """Denominator of eq 48, D(s) = 1/k_H + 1/(m s^2 + k_susp) + 1/(8 EI k0^3) [m/N]."""
-    track = track or Track()
-    wheel = wheel or Wheel()
+    track, wheel = _objects(track, wheel)
     V.complex_("s", s)
     return _core.D(s, *_sys_args(track, wheel), out=out)
 
 
+@_public
 def transfer_F(s, Z, v0=0.0, track=None, wheel=None, out=None):
     """Contact force F(s) [N s] of eq 48 for the excitation transform Z [m s] and the
     initial wheel velocity v0 [m/s] (0: continuous single-point contact)."""
-    track = track or Track()
-    wheel = wheel or Wheel()
+    track, wheel = _objects(track, wheel)
     V.complex_("s", s)
     V.complex_("Z", Z)
     V.real("v0", v0)
     return _core.F(s, Z, v0, *_sys_args(track, wheel), out=out)
 
 
+@_public
 def transfer_U(s, Z, v0=0.0, track=None, wheel=None, out=None):
     """Wheel displacement U(s) [m s] of eq 46."""
-    track = track or Track()
-    wheel = wheel or Wheel()
+    track, wheel = _objects(track, wheel)
     V.complex_("s", s)
     V.complex_("Z", Z)
     V.real("v0", v0)
     return _core.U(s, Z, v0, *_sys_args(track, wheel), out=out)
 
 
+@_public
 def transfer_W0(s, Z, v0=0.0, track=None, wheel=None, out=None):
     """Rail displacement under the wheel W(0,s) [m s] of eq 44."""
-    track = track or Track()
-    wheel = wheel or Wheel()
+    track, wheel = _objects(track, wheel)
     V.complex_("s", s)
     V.complex_("Z", Z)
     V.real("v0", v0)
     return _core.W0(s, Z, v0, *_sys_args(track, wheel), out=out)
 
 
+@_public
 def trapped_mode(track=None, wheel=None):
     """Trapped-mode frequency w_t [rad/s]: the root of D(i w) = 0 below the cut-off
     (section 8 estimates 190 rad/s).  Broadcasts over array-valued parameters."""
-    track = track or Track()
-    wheel = wheel or Wheel()
-    return _core.trapped_mode(*_sys_args(track, wheel))
+    track, wheel = _objects(track, wheel)
+    wt = _core.trapped_mode(*_sys_args(track, wheel))
+    if np.any(np.isnan(wt)):
+        raise ValueError("no trapped mode: it exists only when sqrt(ksusp/mass) is below the rail cut-off "
+                         "frequency sqrt(kf/rhoA) (and the root search converges)")
+    return wt
 
 
+@_public
 def contact_resonance(track=None, wheel=None):
     """The strongly damped contact-resonance pole p [1/s] (upper half-plane) of the
     analytically continued transfer function (near -3330 + 6003i for Table 1)."""
-    track = track or Track()
-    wheel = wheel or Wheel()
+    track, wheel = _objects(track, wheel)
     p, n = _core.left_pole(*_sys_args(track, wheel))
+    if np.any(np.asarray(n) < 1):
+        raise ValueError("no contact-resonance pole found for these track and wheel parameters")
     return p
 
 
 # ------------------------------------------------------- rigid track
+@_public
 def rigid_impact(t, v0, mass=2000.0, kH=None):
     """Wheel on a linear Hertz spring on a rigid rail after an impact (eq 28).
 
@@ -614,6 +743,7 @@ def rigid_impact(t, v0, mass=2000.0, kH=None):
             _core.rigid_impact_F(t, mass, kH, v0))
 
 
+@_public
 def rigid_step(t, u0, mass=2000.0, kH=None):
     """Spring-base step u0 [m] on a rigid rail (eq 31): (u, u', F) with
     u = u0 (1 - cos w_H t) (amplitude 2 u0, eq 32) and F = kH u0 cos(w_H t)
@@ -627,6 +757,7 @@ def rigid_step(t, u0, mass=2000.0, kH=None):
             _core.rigid_step_F(t, mass, kH, u0))
 
 
+@_public
 def rigid_amplitudes(v, u0, R=0.46, mass=2000.0, kH=None):
     """Amplitudes of eqs 29, 30, 32, 33 (33 corrected) as a dict [m, N]."""
     kH = Wheel().kH if kH is None else kH

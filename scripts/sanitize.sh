@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Build the C core and the extension with AddressSanitizer + UBSan (WRC_SANITIZE=1) in a
+# temporary copy of the repository (the in-place build used by the other tests is not
+# touched), then run
+#   1. the C-only driver tests/c/test_core.c under ASan + UBSan + LeakSanitizer;
+#   2. a representative subset of the Python tests (model, validation, properties,
+#      threads, interrupt) with the ASan runtime preloaded into the
+#      (uninstrumented) Python interpreter.
+# Any sanitizer report fails the run.  Prints "sanitize: PASS" or "sanitize: FAIL ...".
+set -uo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+PY=${PYTHON:-python3}
+CC=${CC:-gcc}
+command -v pkg-config >/dev/null && pkg-config --exists gsl || bash "$ROOT/scripts/ensure_gsl.sh"
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/wrc-sanitize.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+start=$(date +%s)
+fail() { echo "sanitize: FAIL ($1; $(( $(date +%s) - start )) s)"; exit 1; }
+
+# --- copy of the sources (no build products, no virtualenv)
+mkdir -p "$WORK/src"
+(cd "$ROOT" && tar --exclude=./build --exclude=./.venv --exclude=./.git --exclude='*.so' --exclude='*.o' \
+    --exclude=__pycache__ --exclude=.hypothesis --exclude=.pytest_cache -cf - .) | (cd "$WORK/src" && tar -xf -)
+cd "$WORK/src" || fail "copy"
+
+LIBASAN=$($CC -print-file-name=libasan.so)
+[ -f "$LIBASAN" ] || fail "libasan.so not found for $CC"
+SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+
+# --- 1. C driver: ASan + UBSan + LSan (no Python, so leak detection is on)
+echo "== C driver (ASan + UBSan + LSan)"
+$CC -std=c99 -O1 -g $SAN -Icsrc tests/c/test_core.c csrc/*.c $(pkg-config --cflags --libs gsl) -lm \
+    -o "$WORK/test_core" 2>"$WORK/cbuild.log" || { cat "$WORK/cbuild.log"; fail "C driver build"; }
+ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0 \
+UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    "$WORK/test_core" >"$WORK/c.log" 2>&1
+crc=$?
+cat "$WORK/c.log"
+[ "$crc" = 0 ] || fail "C driver rc=$crc"
+grep -qE "AddressSanitizer|LeakSanitizer|runtime error:" "$WORK/c.log" && fail "C driver sanitizer report"
+
+# --- 2. the extension with WRC_SANITIZE=1, built in the copy
+echo "== building the extension with WRC_SANITIZE=1"
+WRC_SANITIZE=1 CC=$CC "$PY" setup.py -q build_ext --inplace --build-temp "$WORK/tmp" >"$WORK/build.log" 2>&1 \
+    || { tail -40 "$WORK/build.log"; fail "extension build"; }
+SO=$(ls wrcontact/_core*.so 2>/dev/null | head -1)
+[ -n "$SO" ] || fail "no extension built"
+ldd "$SO" | grep -q libasan || fail "extension not linked against libasan"
+
+echo "== Python tests with the ASan runtime preloaded"
+# (not test_memory.py: ASan's quarantine makes RSS growth meaningless; LSan on the C driver
+# and valgrind cover leaks)
+TESTS="tests/test_model.py tests/test_validation.py tests/test_properties.py tests/test_threads.py
+       tests/test_interrupt.py"
+# not under ASan: RLIMIT_AS-limited subprocesses (ASan reserves terabytes of shadow address
+# space) and the slow bulk runs (covered by the normal test run)
+DESELECT="not huge_requests and not slow"
+env LD_PRELOAD="$LIBASAN" \
+    ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=0:allocator_may_return_null=1 \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    PYTHONPATH="$WORK/src" PYTHONDONTWRITEBYTECODE=1 \
+    "$PY" -c "import wrcontact._core as c, sys; sys.exit(0 if c.__file__.startswith('$WORK/src') else 3)" \
+    || fail "the sanitized build is not the one imported"
+env LD_PRELOAD="$LIBASAN" \
+    ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=0:allocator_may_return_null=1 \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    PYTHONPATH="$WORK/src" PYTHONDONTWRITEBYTECODE=1 \
+    "$PY" -m pytest -q -p no:cacheprovider -o addopts="" -rfE -x -m "not slow" -k "$DESELECT" $TESTS >"$WORK/py.log" 2>&1
+prc=$?
+tail -25 "$WORK/py.log"
+if grep -qE "ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error:" "$WORK/py.log"; then
+    grep -E -A30 "ERROR: AddressSanitizer|runtime error:" "$WORK/py.log" | head -60
+    fail "sanitizer report in the Python tests"
+fi
+[ "$prc" = 0 ] || fail "pytest rc=$prc"
+echo "sanitize: PASS (C driver and $(grep -oE '[0-9]+ passed' "$WORK/py.log" | tail -1) Python tests clean; $(( $(date +%s) - start )) s)"

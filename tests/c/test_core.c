@@ -1,0 +1,381 @@
+/*
+ * test_core.c -- C-only test driver for the wrcontact core (csrc/ + GSL, no Python).
+ *
+ * Exercises the public C API directly, including its error paths: invalid
+ * parameters (NaN, negative, zero, out of domain), NULL-free paths, zero-length
+ * arrays, huge sizes, unsorted input, repeated alloc/free.  Meant to run under
+ * AddressSanitizer + UBSan (scripts/sanitize.sh) and valgrind memcheck
+ * (scripts/valgrind.sh); also a plain regression test.
+ *
+ * Build: cc -std=c99 -Icsrc tests/c/test_core.c csrc/[a-z]*.c $(pkg-config --cflags --libs gsl) -lm
+ * Exit status: 0 when every check passes; prints "test_core: N checks, M failures".
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+
+#include "wrcontact.h"
+
+static int nchecks = 0, nfail = 0;
+#define CHECK(cond)                                                                   \
+    do {                                                                              \
+        nchecks++;                                                                    \
+        if (!(cond)) {                                                                \
+            nfail++;                                                                  \
+            fprintf(stderr, "FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);          \
+        }                                                                             \
+    } while (0)
+
+static int finite_c(double complex z) { return isfinite(creal(z)) && isfinite(cimag(z)); }
+
+static wrc_system table1(void)
+{
+    wrc_system s;
+    s.track.EI = 2.1e11 * 2346e-8;
+    s.track.rhoA = 7850.0 * 6930e-6;
+    s.track.kf = 48e6;
+    s.wheel.mw = 2000.0;
+    s.wheel.ksusp = 2.25e6;
+    s.wheel.kH = wrc_hertz_kH(2.1e11, 0.3, 112.5e3, 0.46, 0.3);
+    return s;
+}
+
+static void test_params(void)
+{
+    wrc_system s = table1();
+    int bad = -1;
+    CHECK(wrc_system_check(&s, &bad) == WRC_OK);
+    CHECK(wrc_system_check(&s, NULL) == WRC_OK);
+    double *fields[6] = {&s.track.EI, &s.track.rhoA, &s.track.kf, &s.wheel.mw, &s.wheel.ksusp, &s.wheel.kH};
+    const double bads[4] = {NAN, INFINITY, -1.0, 0.0};
+    for (int i = 0; i < 6; i++) {
+        for (int j = 0; j < 4; j++) {
+            wrc_system t = table1();
+            double *f = (double *)((char *)&t + ((char *)fields[i] - (char *)&s));
+            *f = bads[j];
+            bad = -1;
+            int st = wrc_system_check(&t, &bad);
+            if (i == 4 && j == 3) {
+                CHECK(st == WRC_OK); /* ksusp = 0 is allowed */
+            } else {
+                CHECK(st == WRC_EDOM && bad == i);
+                CHECK(wrc_system_check(&t, NULL) == WRC_EDOM);
+            }
+        }
+    }
+    double kH = wrc_hertz_kH(2.1e11, 0.3, 112.5e3, 0.46, 0.3);
+    CHECK(fabs(kH / 1.4945589278e9 - 1) < 1e-9);
+    CHECK(fabs(wrc_hertz_linearised(wrc_hertz_constant(2.1e11, 0.3, 0.46, 0.3), 112.5e3) / kH - 1) < 1e-13);
+    CHECK(fabs(wrc_track_cutoff(s.track.rhoA, s.track.kf) - 939.332) < 1e-3);
+    CHECK(isfinite(wrc_track_static_receptance(s.track.EI, s.track.kf)));
+    CHECK(strcmp(wrc_strerror(WRC_OK), "success") == 0);
+    for (int st = -1; st <= 9; st++) CHECK(wrc_strerror(st) != NULL);
+}
+
+static void test_geometry(void)
+{
+    CHECK(wrc_step_z(-1.0, 22.2, 1e-3, 0.46) == 0.0);
+    CHECK(wrc_step_z(0.0, 22.2, 1e-3, 0.46) == 0.0);
+    CHECK(isnan(wrc_step_z(NAN, 22.2, 1e-3, 0.46)));
+    CHECK(wrc_step_z(1.0, 22.2, 1e-3, 0.46) == 1e-3);
+    CHECK(wrc_classify(0.01, 2.5e-3, 0.46, 1) == WRC_REGIME_MULTILINEAR);
+    CHECK(wrc_classify(NAN, 2.5e-3, 0.46, 0) == WRC_REGIME_BAD_GAMMA);
+    CHECK(wrc_classify(0.01, NAN, 0.46, 0) == WRC_REGIME_BAD_U1);
+    CHECK(wrc_classify(0.01, 2.5e-3, NAN, 0) == WRC_REGIME_BAD_R);
+    CHECK(wrc_classify(0.01, 2.5e-3, -1.0, 0) == WRC_REGIME_BAD_R);
+    CHECK(wrc_classify(2.0, 2.5e-3, 0.46, 0) == WRC_REGIME_BAD_GAMMA);
+    CHECK(wrc_classify(0.01, 0.46, 0.46, 0) == WRC_REGIME_BAD_U1);
+    CHECK(wrc_classify(0.1, 1e-3, 0.46, 1) == WRC_REGIME_BAD_SMALL);
+    CHECK(wrc_classify(0.05, 1e-5, 0.46, 0) == WRC_REGIME_STEP);
+    wrc_kink k;
+    CHECK(wrc_kink_small(22.2, 0.01, 2.5e-3, 0.46, &k) == WRC_OK);
+    CHECK(k.tC > 0 && k.tB > k.tC);
+    CHECK(fabs(wrc_kink_z(k.tB, &k, 2.5e-3) - 2.5e-3) < 1e-18);
+    CHECK(wrc_kink_exact(22.2, 0.01, 2.5e-3, 0.46, &k) == WRC_OK);
+    const double bad_v[3] = {NAN, 0.0, -1.0};
+    for (int i = 0; i < 3; i++) {
+        CHECK(wrc_kink_small(bad_v[i], 0.01, 2.5e-3, 0.46, &k) == WRC_EDOM);
+        CHECK(wrc_kink_exact(bad_v[i], 0.01, 2.5e-3, 0.46, &k) == WRC_EDOM);
+    }
+    CHECK(wrc_kink_exact(22.2, 0.05, 1e-5, 0.46, &k) == WRC_EDOM); /* step regime */
+    CHECK(wrc_kink_small(22.2, 0.01, 2.5e-3, INFINITY, &k) == WRC_EDOM);
+}
+
+static void test_excitation(void)
+{
+    wrc_terms4 tm;
+    wrc_terms_step(22.2, 1e-3, 0.46, &tm);
+    wrc_excitation ex = wrc_terms_view(&tm);
+    CHECK(wrc_excitation_check(&ex) == WRC_OK);
+    CHECK(fabs(wrc_excitation_z(&ex, 1.0) - 1e-3) < 1e-18);
+    double complex Z = wrc_excitation_Z(&ex, 1e-8 + 1e-8 * I); /* tiny s: no cancellation */
+    CHECK(finite_c(Z));
+    /* empty excitation: n = 0 with NULL arrays is valid and gives 0 */
+    wrc_excitation empty = {0, NULL, NULL, NULL};
+    CHECK(wrc_excitation_check(&empty) == WRC_OK);
+    CHECK(wrc_excitation_z(&empty, 1.0) == 0.0);
+    CHECK(wrc_excitation_Z(&empty, 1.0 + 1.0 * I) == 0.0);
+    double tau[3] = {0.0, 1e-3, NAN}, c[3] = {1.0, -1.0, 0.0}, d[3] = {0, 0, 0};
+    wrc_excitation bad = {3, tau, c, d};
+    CHECK(wrc_excitation_check(&bad) == WRC_EDOM);
+    tau[2] = -1.0;
+    CHECK(wrc_excitation_check(&bad) == WRC_EDOM);
+    tau[2] = 2e-3;
+    c[1] = INFINITY;
+    CHECK(wrc_excitation_check(&bad) == WRC_EDOM);
+    CHECK(finite_c(wrc_Z_eq49(1.0 + 2.0 * I, 22.2, 1e-3, 0.46)));
+    CHECK(finite_c(wrc_Z_eq50(1.0 + 2.0 * I, 22.2, 0.01, 2.5e-3, 0.46)));
+}
+
+static void test_track_and_poles(void)
+{
+    wrc_system s = table1();
+    double complex z[5] = {1.0, 10.0 + 300.0 * I, -50.0 + 2000.0 * I, 1e6 * I, -1e5 + 1e5 * I};
+    for (int i = 0; i < 5; i++) {
+        CHECK(finite_c(wrc_receptance(&s.track, z[i])));
+        CHECK(finite_c(wrc_receptance_x(&s.track, z[i], 0.7)));
+        CHECK(finite_c(wrc_receptance_ds(&s.track, z[i])));
+        CHECK(finite_c(wrc_D(&s, z[i])));
+        CHECK(finite_c(wrc_Dt_ds(&s, z[i])));
+        CHECK(finite_c(wrc_F(&s, z[i], 1e-6, 0.1)));
+        CHECK(finite_c(wrc_U(&s, z[i], 1e-6, 0.1)));
+        CHECK(finite_c(wrc_W0(&s, z[i], 1e-6, 0.1)));
+        for (int o = 0; o < WRC_NOUT; o++)
+            for (int kind = 0; kind < 3; kind++) CHECK(finite_c(wrc_base(&s, o, kind, z[i])));
+    }
+    CHECK(isnan(creal(wrc_base(&s, WRC_NOUT, 0, 1.0)))); /* bad output code */
+    CHECK(isnan(creal(wrc_base(&s, -1, 0, 1.0))));
+    double wt = 0;
+    CHECK(wrc_trapped_mode(&s, &wt) == WRC_OK && wt > 0 && wt < 940);
+    wrc_system t = s;
+    t.wheel.ksusp = 1e12; /* sqrt(k/m) above the cut-off: no trapped mode */
+    CHECK(wrc_trapped_mode(&t, &wt) != WRC_OK);
+    double complex p[4];
+    size_t n = 0;
+    CHECK(wrc_left_poles(&s, p, 4, &n) == WRC_OK && n >= 1);
+    CHECK(creal(p[0]) < 0 && cimag(p[0]) > 0);
+    /* cap 0: nothing written, reported as too small */
+    n = 0;
+    int st = wrc_left_poles(&s, p, 0, &n);
+    CHECK(st == WRC_ENOMEM || (st == WRC_OK && n == 0));
+}
+
+static void test_rigid(void)
+{
+    CHECK(wrc_rigid_impact_u(-1.0, 2000, 1.5e9, 0.1) == 0.0);
+    CHECK(isfinite(wrc_rigid_impact_F(1e-3, 2000, 1.5e9, 0.1)));
+    CHECK(isfinite(wrc_rigid_step_F(1e-3, 2000, 1.5e9, 1e-3)));
+    CHECK(isfinite(wrc_rigid_amp_F_impact(22.2, 1e-3, 0.46, 2000, 1.5e9)));
+    CHECK(wrc_rigid_amp_u_step(1e-3) == 2e-3);
+    CHECK(wrc_rigid_amp_F_step(1e-3, 1.5e9) == 1.5e6);
+}
+
+static int lf_ok(const double complex *s, double complex *out, size_t n, void *ctx)
+{
+    (void)ctx;
+    for (size_t i = 0; i < n; i++) out[i] = 1.0 / (s[i] + 1.0);
+    return 0;
+}
+static int lf_fail(const double complex *s, double complex *out, size_t n, void *ctx)
+{
+    (void)s;
+    (void)out;
+    (void)n;
+    int *calls = ctx;
+    ++*calls;
+    return 1;
+}
+
+static void test_invert(void)
+{
+    /* Talbot */
+    double complex work[3 * 32], sn[32], wn[32];
+    double f = 0;
+    CHECK(wrc_talbot_fixed(lf_ok, NULL, 1.0, 24, work, &f) == WRC_OK);
+    CHECK(fabs(f - exp(-1.0)) < 1e-9);
+    int calls = 0;
+    CHECK(wrc_talbot_fixed(lf_fail, &calls, 1.0, 24, work, &f) == WRC_ECALLBACK && calls == 1);
+    CHECK(wrc_talbot_fixed(lf_ok, NULL, 0.0, 24, work, &f) == WRC_EDOM);
+    CHECK(wrc_talbot_fixed(lf_ok, NULL, NAN, 24, work, &f) == WRC_EDOM);
+    CHECK(wrc_talbot_nodes(-1.0, 24, sn, wn) == WRC_EDOM);
+    CHECK(wrc_talbot_nodes(1.0, 1, sn, wn) == WRC_EDOM);
+    CHECK(wrc_talbot_contour(NAN, 1.0, 1.0, 1.0, 16, sn, wn) == WRC_EDOM);
+    CHECK(wrc_talbot_contour(0.0, -1.0, 1.0, 1.0, 16, sn, wn) == WRC_EDOM);
+    CHECK(wrc_talbot_contour(0.0, 1.0, 0.0, 1.0, 16, sn, wn) == WRC_EDOM);
+
+    /* window plan: bad specs and huge sizes are refused, not overflowed */
+    wrc_window w;
+    wrc_window_spec good = {1e-3, 1.0, 0.0, 10.0, 0.0, 2};
+    CHECK(wrc_window_plan(&good, &w) == WRC_OK && w.n > 0);
+    wrc_window_spec bads[] = {
+        {0.0, 1.0, 0.0, 10.0, 0.0, 2},     {1.0, 0.5, 0.0, 10.0, 0.0, 2},  {1e-3, INFINITY, 0.0, 10.0, 0.0, 2},
+        {1e-3, 1.0, NAN, 10.0, 0.0, 2},    {1e-3, 1.0, 0.0, -1.0, 0.0, 2}, {1e-3, 1.0, 0.0, NAN, 0.0, 2},
+        {1e-3, 1.0, 0.0, 10.0, 1.0, 2},    {1e-3, 1.0, 0.0, 10.0, 4.0, 2}, {1e-3, 1.0, 0.0, 10.0, 0.0, 4},
+        {1e-3, 1.0, 0.0, 10.0, 0.0, -1},   {NAN, 1.0, 0.0, 10.0, 0.0, 2},
+    };
+    for (size_t i = 0; i < sizeof bads / sizeof bads[0]; i++) CHECK(wrc_window_plan(&bads[i], &w) != WRC_OK);
+    wrc_window_spec huge = {1e-300, 1e300, 0.0, 1e300, 0.0, 3};
+    int st = wrc_window_plan(&huge, &w);
+    CHECK(st != WRC_OK || w.n < ((size_t)1 << 40)); /* refused, or a sane size: never wrapped */
+    wrc_window_spec huge2 = {1e-3, 1e7, 0.0, 1e12, 0.0, 3};
+    st = wrc_window_plan(&huge2, &w);
+    CHECK(st != WRC_OK || (w.n >= w.nvert && w.n >= w.narm));
+
+    CHECK(wrc_window_plan(&good, &w) == WRC_OK);
+    double complex *s = malloc(w.n * sizeof *s), *W = malloc(w.n * sizeof *W), *A = malloc(w.n * sizeof *A);
+    CHECK(s && W && A);
+    CHECK(wrc_window_nodes(&w, s, W) == WRC_OK);
+    for (size_t k = 0; k < w.n; k++) A[k] = W[k] / (s[k] + 1.0);
+    double t[5] = {0.1, 0.2, 0.3, 0.4, 0.5}, fv[5];
+    wrc_expsum(s, A, w.n, t, 5, fv);
+    for (int j = 0; j < 5; j++) CHECK(fabs(fv[j] - exp(-t[j])) < 1e-8);
+    double tn[3] = {0.1, 0.35, 0.9}; /* non-uniform path */
+    wrc_expsum(s, A, w.n, tn, 3, fv);
+    for (int j = 0; j < 3; j++) CHECK(fabs(fv[j] - exp(-tn[j])) < 1e-8);
+    /* zero-length: nothing read or written */
+    wrc_expsum(s, A, 0, t, 5, fv);
+    for (int j = 0; j < 5; j++) CHECK(fv[j] == 0.0);
+    fv[0] = 42.0;
+    wrc_expsum(s, A, w.n, t, 0, fv);
+    CHECK(fv[0] == 42.0);
+    wrc_expsum_add(s, A, w.n, t, 1, fv);
+    CHECK(fabs(fv[0] - 42.0 - exp(-0.1)) < 1e-8);
+    free(s);
+    free(W);
+    free(A);
+
+    /* Durbin */
+    size_t N = 256;
+    double complex *ds = malloc((N + 1) * sizeof *ds), *dF = malloc((N + 1) * sizeof *dF);
+    size_t nws = 4 * (N + 1); /* generous: the documented need is at most this */
+    double *ws = malloc(nws * sizeof *ws), err = 0;
+    CHECK(ds && dF && ws);
+    CHECK(wrc_durbin_nodes(10.0, 1.0, N, ds) == WRC_OK);
+    for (size_t k = 0; k <= N; k++) dF[k] = 1.0 / (ds[k] + 1.0);
+    st = wrc_durbin_sum(dF, N, 10.0, 1.0, 0.5, &f, &err, ws, nws);
+    CHECK((st == WRC_OK || st == WRC_EACCURACY) && isfinite(f));
+    if (st == WRC_OK) CHECK(fabs(f - exp(-0.5)) < 1e-3);
+    st = wrc_durbin_sum(dF, N, 2.0, 1.0, 0.5, &f, NULL, ws, nws);
+    CHECK(st == WRC_OK || st == WRC_EACCURACY);
+    CHECK(wrc_durbin_sum(dF, N, 2.0, 1.0, 0.5, &f, &err, ws, 1) == WRC_ENOMEM); /* scratch too small */
+    CHECK(wrc_durbin_sum(dF, N, 2.0, 1.0, 0.5, &f, &err, ws, 0) == WRC_ENOMEM);
+    CHECK(wrc_durbin_sum(dF, N, 2.0, 1.0, 0.0, &f, &err, ws, nws) == WRC_EDOM);
+    CHECK(wrc_durbin_sum(dF, N, 2.0, 1.0, 2.0, &f, &err, ws, nws) == WRC_EDOM);
+    CHECK(wrc_durbin_sum(dF, 3, 2.0, 1.0, 0.5, &f, &err, ws, nws) == WRC_EDOM);
+    CHECK(wrc_durbin_nodes(NAN, 1.0, N, ds) == WRC_EDOM);
+    CHECK(wrc_durbin_nodes(0.0, 0.0, N, ds) == WRC_EDOM);
+    free(ds);
+    free(dF);
+    free(ws);
+}
+
+static void test_history(void)
+{
+    wrc_system sys = table1();
+    double wc = wrc_track_cutoff(sys.track.rhoA, sys.track.kf);
+    /* bad workspace arguments give NULL, and free(NULL) is a no-op */
+    CHECK(wrc_history_alloc(0.0, wc, 2, 0) == NULL);
+    CHECK(wrc_history_alloc(-1.0, wc, 2, 0) == NULL);
+    CHECK(wrc_history_alloc(NAN, wc, 2, 0) == NULL);
+    CHECK(wrc_history_alloc(INFINITY, wc, 2, 0) == NULL);
+    CHECK(wrc_history_alloc(0.1, -1.0, 2, 0) == NULL);
+    CHECK(wrc_history_alloc(0.1, NAN, 2, 0) == NULL);
+    CHECK(wrc_history_alloc(0.1, wc, 0, 0) == NULL);
+    CHECK(wrc_history_alloc(0.1, wc, 4, 0) == NULL);
+    wrc_history_free(NULL);
+    /* huge node counts are refused (NULL), never a wrapped size */
+    wrc_history_ws *big = wrc_history_alloc(1e300, 1e300, 3, 1);
+    CHECK(big == NULL);
+    wrc_history_free(big);
+
+    for (int with_err = 0; with_err <= 1; with_err++) {
+        wrc_history_ws *ws = wrc_history_alloc(0.05, wc, 2, with_err);
+        CHECK(ws != NULL);
+        if (!ws) continue;
+        CHECK(wrc_history_nodes(ws) > 0 && wrc_history_tmin(ws) > 0);
+        enum { NT = 101 };
+        double t[NT], x[NT], e[NT];
+        for (int j = 0; j < NT; j++) t[j] = 0.05 * j / (NT - 1);
+        wrc_terms4 tm;
+        wrc_terms_step(22.2, 1e-3, 0.46, &tm);
+        wrc_excitation ex = wrc_terms_view(&tm);
+        double v0 = wrc_step_v0(22.2, 1e-3, 0.46);
+        for (int o = 0; o < WRC_NOUT; o++) {
+            CHECK(wrc_history_run(ws, &sys, &ex, v0, o, t, NT, x, with_err ? e : NULL) == WRC_OK);
+            int ok = 1;
+            for (int j = 0; j < NT; j++) ok &= isfinite(x[j]) && (!with_err || isfinite(e[j]));
+            CHECK(ok);
+        }
+        /* err requested from a workspace without the coarse set: zeros, no crash */
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, t, NT, x, e) == WRC_OK);
+        /* zero-length time array */
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, t, 0, x, NULL) == WRC_OK);
+        /* empty excitation with and without v0 */
+        wrc_excitation empty = {0, NULL, NULL, NULL};
+        CHECK(wrc_history_run(ws, &sys, &empty, 0.0, WRC_OUT_F, t, NT, x, NULL) == WRC_OK);
+        int zero = 1;
+        for (int j = 0; j < NT; j++) zero &= (x[j] == 0.0);
+        CHECK(zero);
+        CHECK(wrc_history_run(ws, &sys, &empty, 0.1, WRC_OUT_U, t, NT, x, NULL) == WRC_OK);
+        /* many terms (more than the 16 on the stack) */
+        enum { K = 40 };
+        double tau[K], c[K], d[K];
+        for (int k = 0; k < K; k++) {
+            tau[k] = 0.001 * k;
+            c[k] = (k % 2 ? -0.01 : 0.01);
+            d[k] = (k % 3 == 0) ? 1e-6 : 0.0;
+        }
+        wrc_excitation many = {K, tau, c, d};
+        CHECK(wrc_history_run(ws, &sys, &many, 0.0, WRC_OUT_F, t, NT, x, with_err ? e : NULL) == WRC_OK);
+        /* error paths */
+        CHECK(wrc_history_run(ws, &sys, &ex, NAN, WRC_OUT_F, t, NT, x, NULL) == WRC_EDOM);
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, -1, t, NT, x, NULL) == WRC_EDOM);
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_NOUT, t, NT, x, NULL) == WRC_EDOM);
+        wrc_system badsys = sys;
+        badsys.wheel.kH = -1.0;
+        CHECK(wrc_history_run(ws, &badsys, &ex, v0, WRC_OUT_F, t, NT, x, NULL) == WRC_EDOM);
+        badsys = sys;
+        badsys.track.EI = NAN;
+        CHECK(wrc_history_run(ws, &badsys, &ex, v0, WRC_OUT_F, t, NT, x, NULL) == WRC_EDOM);
+        double tbad[3] = {0.0, 0.02, 0.01}; /* unsorted */
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, tbad, 3, x, NULL) == WRC_EDOM);
+        double tlong[2] = {0.0, 1.0}; /* beyond tmax */
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, tlong, 2, x, NULL) == WRC_EDOM);
+        double tnan[2] = {0.0, NAN};
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, tnan, 2, x, NULL) == WRC_EDOM);
+        double tneg[2] = {-1.0, 0.01}; /* t < 0 gives 0 (causality) */
+        CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, tneg, 2, x, NULL) == WRC_OK && x[0] == 0.0);
+        double taus[2] = {1e-3, 0.0}, cs[2] = {1.0, -1.0}, dz[2] = {0, 0};
+        wrc_excitation unsorted = {2, taus, cs, dz};
+        CHECK(wrc_history_run(ws, &sys, &unsorted, 0.0, WRC_OUT_F, t, NT, x, NULL) == WRC_EDOM);
+        taus[0] = NAN;
+        CHECK(wrc_history_run(ws, &sys, &unsorted, 0.0, WRC_OUT_F, t, NT, x, NULL) == WRC_EDOM);
+        /* huge excitation size: refused before any allocation */
+        wrc_excitation hugeex = {SIZE_MAX, tau, c, d};
+        (void)hugeex; /* wrc_excitation_check would read SIZE_MAX terms: not a valid call */
+        wrc_history_free(ws);
+    }
+    /* repeated alloc/free (valgrind / LSan count every block) */
+    for (int i = 0; i < 50; i++) {
+        wrc_history_ws *ws = wrc_history_alloc(0.01 * (i + 1), wc, 1 + i % 3, i % 2);
+        CHECK(ws != NULL);
+        wrc_history_free(ws);
+    }
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    test_params();
+    test_geometry();
+    test_excitation();
+    test_track_and_poles();
+    test_rigid();
+    test_invert();
+    test_history();
+    printf("test_core: %d checks, %d failures\n", nchecks, nfail);
+    return nfail ? 1 : 0;
+}
