@@ -71,37 +71,58 @@ int wrc_talbot_fixed(wrc_lfunc F, void *ctx, double t, int M, double complex *wo
  * the rule is computed here: Newton on the three-term recurrence from
  * Tricomi's initial guesses, weights 2/((1 - x^2) P_n'(x)^2); accurate to a
  * few ulps for n <= 512 (tests/test_invert.py checks sum w = 2 and moments). */
+/* P_n(z) and P_n'(z) at GL_BLOCK points at once by the three-term recurrence
+ * (c1[k] = (2k-1)/k, c2[k] = (k-1)/k): the independent points hide the latency
+ * of the recurrence. */
+#define GL_BLOCK 8
+static void legendre_pd(int n, const double *z, const double *c1, const double *c2, double *p, double *dp)
+{
+    double p0[GL_BLOCK], p1[GL_BLOCK];
+    for (int l = 0; l < GL_BLOCK; l++) {
+        p0[l] = 1.0;
+        p1[l] = z[l];
+    }
+    for (int k = 2; k <= n; k++)
+        for (int l = 0; l < GL_BLOCK; l++) {
+            double p2 = c1[k] * z[l] * p1[l] - c2[k] * p0[l];
+            p0[l] = p1[l];
+            p1[l] = p2;
+        }
+    for (int l = 0; l < GL_BLOCK; l++) {
+        if (n == 1) p0[l] = 1.0;
+        p[l] = p1[l];
+        dp[l] = n * (z[l] * p1[l] - p0[l]) / (z[l] * z[l] - 1.0);
+    }
+}
+
 static int gl_rule(int n, double *x, double *w)
 {
     if (n < 1 || n > 512) return WRC_EDOM;
-    for (int i = 0; i < (n + 1) / 2; i++) {
-        double z = cos(WRC_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
-        for (int it = 0; it < 100; it++) {
-            double p0 = 1.0, p1 = z;
-            for (int k = 2; k <= n; k++) {
-                double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            if (n == 1) p0 = 1.0, p1 = z;
-            dp = n * (z * p1 - p0) / (z * z - 1.0);
-            double dz = p1 / dp;
-            z -= dz;
-            if (fabs(dz) < 1e-16) {
-                /* one more evaluation of the derivative at the converged node */
-                p0 = 1.0, p1 = z;
-                for (int k = 2; k <= n; k++) {
-                    double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n * (z * p1 - p0) / (z * z - 1.0);
-                break;
-            }
+    double c1[513], c2[513];
+    for (int k = 2; k <= n; k++) {
+        c1[k] = (2.0 * k - 1.0) / k;
+        c2[k] = (k - 1.0) / k;
+    }
+    int half = (n + 1) / 2;
+    for (int i0 = 0; i0 < half; i0 += GL_BLOCK) {
+        double z[GL_BLOCK], p[GL_BLOCK], dp[GL_BLOCK];
+        for (int l = 0; l < GL_BLOCK; l++) {
+            int i = (i0 + l < half) ? i0 + l : half - 1; /* pad with the last root */
+            z[l] = cos(WRC_PI * (i + 0.75) / (n + 0.5));
         }
-        x[i] = -z;
-        x[n - 1 - i] = z;
-        w[i] = w[n - 1 - i] = 2.0 / ((1.0 - z * z) * dp * dp);
+        /* Newton from Tricomi's guesses (error O(n^-2)) converges quadratically:
+         * six steps reach full precision for n <= 512; then the derivative */
+        for (int it = 0; it < 6; it++) {
+            legendre_pd(n, z, c1, c2, p, dp);
+            for (int l = 0; l < GL_BLOCK; l++) z[l] -= p[l] / dp[l];
+        }
+        legendre_pd(n, z, c1, c2, p, dp);
+        for (int l = 0; l < GL_BLOCK && i0 + l < half; l++) {
+            int i = i0 + l;
+            x[i] = -z[l];
+            x[n - 1 - i] = z[l];
+            w[i] = w[n - 1 - i] = 2.0 / ((1.0 - z[l] * z[l]) * dp[l] * dp[l]);
+        }
     }
     if (n % 2 == 1) x[n / 2] = 0.0;
     return WRC_OK;

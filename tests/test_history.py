@@ -163,14 +163,18 @@ def test_time_array_shape_and_order():
     assert h.F[1, 0] == 0.0
 
 
-def test_error_estimate_bounds_true_error():
+def test_error_estimate_within_10x_of_true_error():
     rows = REF["step_double"]["F"]
     t = np.array([float(r[0]) for r in rows])
     ref = np.array([float(r[1]) for r in rows])
     h = wr.contact_force(t, wr.Step(1e-3), error=True, outputs=("F",), tol=1e-6)
     true = np.abs(h.F - ref)
-    assert np.all(true <= h.error["F"] + 1e-12 * np.abs(ref).max())
-    assert h.max_error() < 1e-7 * 5.2e5
+    est = h.error["F"]
+    floor = 1e-12 * np.abs(ref).max()
+    # issue 3: the estimate within 10x of the true error, both ways (above a rounding floor)
+    assert np.all(true <= 10 * est + floor)
+    assert np.all(est <= 10 * true + floor)
+    assert h.max_error() < 1e-10 * 5.2e5
 
 
 def test_single_point_is_the_v0_to_zero_limit():
