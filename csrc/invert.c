@@ -14,6 +14,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_fft_complex.h>
 #include <gsl/gsl_integration.h>
 #include "wrcontact.h"
 
@@ -534,6 +535,103 @@ int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, d
     *f = scale * creal(best);
     if (abserr) *abserr = isfinite(err) ? scale * err : INFINITY;
     return WRC_OK;
+}
+
+/* Wynn's epsilon on K complex partial sums S[0..K-1] (in place: uses S and e
+ * as the two columns); the even-column estimate that changes least. */
+static double complex wynn_best(double complex *S, double complex *e, size_t K, double *err)
+{
+    double complex best = S[K - 1], last_even = S[K - 1];
+    *err = INFINITY;
+    double complex *colm1 = e, *col = S;
+    size_t len = K;
+    for (size_t i = 0; i < len; i++) colm1[i] = 0.0;
+    for (int k = 0; len > 1;) {
+        int ok = 1;
+        for (size_t i = 0; i + 1 < len; i++) {
+            double complex d = col[i + 1] - col[i];
+            if (!(cabs(d) > 1e-300 * (1.0 + cabs(col[i])))) {
+                ok = 0;
+                break;
+            }
+            colm1[i] = colm1[i + 1] + 1.0 / d;
+        }
+        if (!ok) break;
+        len--;
+        k++;
+        double complex *sw = colm1;
+        colm1 = col;
+        col = sw;
+        if (k % 2 == 0) {
+            double complex est = col[len - 1];
+            if (!(isfinite(creal(est)) && isfinite(cimag(est)))) break;
+            double d = cabs(est - last_even);
+            if (d < *err) {
+                *err = d;
+                best = est;
+            }
+            last_even = est;
+        }
+    }
+    return best;
+}
+
+/* Durbin on the uniform grid t_j = t0 + j dt, j < nt, with the period chosen
+ * so that 2T = L dt (L integer >= 2): S_N(t_j) = sum_k F_k z_j^k for every j
+ * is one inverse FFT of length L (GSL mixed radix; coefficients folded
+ * modulo L), the K - 1 preceding partial sums follow by subtracting tail
+ * terms, and Wynn's epsilon accelerates those K sums per point.  Cost
+ * O(N + L log L + nt K^2) instead of O(nt N).  Fs: N+1 values at
+ * sigma + i k pi/T, T = L dt/2.  f, err: nt values.  K <= 128. */
+int wrc_durbin_fft(const double complex *Fs, size_t N, double sigma, size_t L, double t0, double dt,
+                   size_t nt, size_t K, double *f, double *err)
+{
+    if (L < 2 || !(dt > 0.0) || !(t0 >= 0.0) || N < 4 || K < 3 || K > 128 || K > N + 1) return WRC_EDOM;
+    double T = 0.5 * (double)L * dt;
+    if (!(t0 + dt * (double)(nt ? nt - 1 : 0) < 2.0 * T)) return WRC_EDOM;
+    if (L > ((size_t)1 << 28)) return WRC_ESIZE;
+    double *data = calloc(2 * L, sizeof(double));
+    gsl_fft_complex_wavetable *wt = gsl_fft_complex_wavetable_alloc(L);
+    gsl_fft_complex_workspace *ws = gsl_fft_complex_workspace_alloc(L);
+    int status = WRC_ENOMEM;
+    if (data && wt && ws) {
+        /* G_m = sum_{k = m mod L} c_k F_k e^{i pi k t0/T},  c_0 = 1/2 */
+        for (size_t k = 0; k <= N; k++) {
+            double complex g = Fs[k] * cexp(I * (WRC_PI * (double)k * t0 / T)) * (k == 0 ? 0.5 : 1.0);
+            size_t m = k % L;
+            data[2 * m] += creal(g);
+            data[2 * m + 1] += cimag(g);
+        }
+        if (gsl_fft_complex_backward(data, 1, L, wt, ws) == GSL_SUCCESS) {
+            double complex S[128], e[128];
+            for (size_t j = 0; j < nt; j++) {
+                double tj = t0 + dt * (double)j;
+                double complex z = cexp(I * (WRC_PI * tj / T));
+                double complex sN = data[2 * (j % L)] + I * data[2 * (j % L) + 1];
+                /* S_{N-m} = S_{N-m+1} - F_{N-m+1} z^{N-m+1}, m = 1..K-1, z^k by cexp
+                 * once and a downward recurrence */
+                double complex zk = cexp(I * (WRC_PI * tj * (double)N / T)), zinv = conj(z);
+                S[K - 1] = sN;
+                for (size_t m = 1; m < K; m++) {
+                    size_t k = N - m + 1;
+                    S[K - 1 - m] = S[K - m] - Fs[k] * zk * (k == 0 ? 0.5 : 1.0);
+                    zk *= zinv;
+                }
+                double e_est;
+                double complex best = wynn_best(S, e, K, &e_est);
+                double scale = exp(sigma * tj) / T;
+                f[j] = scale * creal(best);
+                if (err) err[j] = isfinite(e_est) ? scale * e_est : INFINITY;
+            }
+            status = WRC_OK;
+        } else {
+            status = WRC_EACCURACY;
+        }
+    }
+    free(data);
+    if (wt) gsl_fft_complex_wavetable_free(wt);
+    if (ws) gsl_fft_complex_workspace_free(ws);
+    return status;
 }
 
 /* ---------------------------------------------------- QAWF reference */

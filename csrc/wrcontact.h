@@ -287,6 +287,13 @@ int wrc_durbin_nodes(double sigma, double T, size_t N, double complex *s);
 int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, double t,
                    double *f, double *abserr, double *ws, size_t nws);
 
+/* Durbin on a uniform grid t_j = t0 + j dt (j < nt) with period 2T = L dt:
+ * one inverse FFT of length L gives the full sums at every t_j, the K - 1
+ * preceding partial sums follow from tail terms, Wynn's epsilon accelerates
+ * them.  Fs: N+1 values at sigma + i k pi/T [1/s].  f, err: nt values. */
+int wrc_durbin_fft(const double complex *Fs, size_t N, double sigma, size_t L, double t0, double dt,
+                   size_t nt, size_t K, double *f, double *err);
+
 /* Reference: f(t) = (2 e^{sigma t}/pi) int_0^inf Re F(sigma + i w) cos(w t) dw
  * (Appendix B corrected): GSL QAWO on [0, omega_split] [rad/s] (put it above
  * the highest resonance), QAWF on the tail.  Slow; for verification. */

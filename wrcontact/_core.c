@@ -726,6 +726,40 @@ done:
     return r;
 }
 
+/* durbin_fft(Fs (N+1,), sigma, L, t0, dt, nt, K) -> f, err  (uniform grid, 2T = L dt) */
+static PyObject *py_durbin_fft(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *oF;
+    double sigma, t0, dt;
+    Py_ssize_t L, nt, K;
+    if (!PyArg_ParseTuple(args, "Odnddnn", &oF, &sigma, &L, &t0, &dt, &nt, &K)) return NULL;
+    if (L < 2 || nt < 0 || K < 3) {
+        PyErr_SetString(PyExc_ValueError, "durbin_fft: need L >= 2, nt >= 0, K >= 3");
+        return NULL;
+    }
+    PyArrayObject *Fs = as_complex(oF, "F values");
+    if (!Fs) return NULL;
+    npy_intp n = nt;
+    PyArrayObject *f = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_DOUBLE);
+    PyArrayObject *e = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_DOUBLE);
+    PyObject *r = NULL;
+    if (f && e) {
+        int st;
+        size_t N = (size_t)PyArray_DIM(Fs, 0) - 1;
+        Py_BEGIN_ALLOW_THREADS
+        st = wrc_durbin_fft(PyArray_DATA(Fs), N, sigma, (size_t)L, t0, dt, (size_t)nt, (size_t)K,
+                            PyArray_DATA(f), PyArray_DATA(e));
+        Py_END_ALLOW_THREADS
+        if (st) status_error(st, "durbin_fft (t0 >= 0, dt > 0, grid inside (0, 2T), 3 <= K <= min(128, N+1))");
+        else r = Py_BuildValue("OO", f, e);
+    }
+    Py_DECREF(Fs);
+    Py_XDECREF(f);
+    Py_XDECREF(e);
+    return r;
+}
+
 /* qawf(func, sigma, t, epsabs, split, limit[, budget]) -> f, abserr, ok   (func: complex -> complex, with
  * the GIL); with a budget > 0 of evaluations, running out gives (nan, inf, 0). */
 typedef struct {
@@ -820,6 +854,7 @@ static PyMethodDef methods[] = {
     {"expsum", py_expsum, METH_VARARGS, "f_j = sum_k Im(A_k exp(s_k t_j))."},
     {"durbin_nodes", py_durbin_nodes, METH_VARARGS, "Durbin nodes sigma + i k pi / T."},
     {"durbin_sum", py_durbin_sum, METH_VARARGS, "Durbin series with Levin-u acceleration."},
+    {"durbin_fft", py_durbin_fft, METH_VARARGS, "Durbin on a uniform grid by one FFT, Wynn-accelerated."},
     {"qawf", py_qawf, METH_VARARGS, "Bromwich integral in cosine form by GSL QAWF."},
     {"poles", py_poles, METH_VARARGS, "Trapped mode and left-half-plane poles."},
     {NULL, NULL, 0, NULL}};

@@ -15,7 +15,9 @@ nodes that the C core lays out, and sums in C:
   omega_max t is large (its contour cannot stay near the axis).
 - "durbin": Fourier series on the Bromwich line (period 2T, T = tmax), its
   partial sums accelerated by Wynn's epsilon algorithm (Pade in e^{i pi t/T},
-  as in Crump and de Hoog); 161 transform values serve every t.  Its domain is
+  as in Crump and de Hoog); 161 transform values serve every t, and on a
+  uniform grid one FFT gives the sums at all points (the period is then
+  fitted to the grid spacing).  Its domain is
   0.05 tmax <= t <= tmax: near t = 0 (and near a jump) the series converges
   slowly and the estimate says so.
 - "qawf": the Bromwich integral in its cosine form by GSL QAWF (reference;
@@ -227,13 +229,27 @@ def _talbot(func, t, sigma_max, omega_max, tol, M, poles=()):
 def _durbin(func, t, sigma_max, tol, N):
     # period 2T with T = tmax; the aliasing error is e^{-2 (sigma - sigma_max) T} f(t + 2T),
     # so sigma - sigma_max = ln(10/tol)/(2T); rounding grows like e^{sigma t} <= sqrt(10/tol).
-    T = float(np.max(t)) * (1.0 + 1e-9)
     N = 160 if N is None else V.integer("N", N, 8, 20000)
+    tmax = float(np.max(t))
+    uniform = False
+    if t.size >= 16:
+        dt = (t[-1] - t[0]) / (t.size - 1)
+        uniform = dt > 0 and np.allclose(np.diff(t), dt, rtol=1e-9, atol=0.0)
+    if uniform:
+        # 2T = L dt: the sums at all the grid times come from one FFT of length L
+        L = int(np.ceil(2.0 * tmax * (1.0 + 1e-9) / dt))
+        T = 0.5 * L * dt
+    else:
+        T = tmax * (1.0 + 1e-9)
     sigma = sigma_max + np.log(10.0 / tol) / (2.0 * T)
     s = _core.durbin_nodes(sigma, T, N)
     Fs = _call(func, s)
-    f, e = _core.durbin_sum(Fs, sigma, T, t)
-    f2, _ = _core.durbin_sum(Fs[: N // 2 + 1], sigma, T, t)
+    if uniform:
+        f, e = _core.durbin_fft(Fs, sigma, L, float(t[0]), dt, t.size, min(81, N + 1))
+        f2, _ = _core.durbin_fft(Fs[: N // 2 + 1], sigma, L, float(t[0]), dt, t.size, min(41, N // 2 + 1))
+    else:
+        f, e = _core.durbin_sum(Fs, sigma, T, t)
+        f2, _ = _core.durbin_sum(Fs[: N // 2 + 1], sigma, T, t)
     alias = np.exp(-2.0 * (sigma - sigma_max) * T) * np.max(np.abs(f))
     return f, np.maximum(e, np.abs(f - f2)) + alias
 
