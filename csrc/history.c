@@ -27,6 +27,7 @@ struct wrc_history_ws {
     double tmin, tmax;
     size_t cap;          /* nodes allocated per window */
     double complex *s[2], *W[2];
+    double complex *sx;   /* nodes of the window in use, then the poles (scratch) */
     double complex *g[3]; /* base values per kind at the nodes (scratch) */
     double complex *C;    /* combined weights */
     double *tmp;          /* nt-sized scratch grows on demand */
@@ -90,8 +91,9 @@ wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int 
         if (wrc_window_nodes(&ws->win[i], ws->s[i], ws->W[i])) goto fail;
     }
     for (int k = 0; k < 3; k++)
-        if (!(ws->g[k] = malloc(ws->cap * sizeof(double complex)))) goto fail;
-    if (!(ws->C = malloc(ws->cap * sizeof(double complex)))) goto fail;
+        if (!(ws->g[k] = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) goto fail;
+    if (!(ws->C = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) goto fail;
+    if (!(ws->sx = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) goto fail;
     return ws;
 fail:
     wrc_history_free(ws);
@@ -107,6 +109,7 @@ void wrc_history_free(wrc_history_ws *ws)
     }
     for (int k = 0; k < 3; k++) free(ws->g[k]);
     free(ws->C);
+    free(ws->sx);
     free(ws->tmp);
     free(ws);
 }
@@ -159,13 +162,23 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
                         const group *gr, size_t ng, const double *t, size_t nt, double *x)
 {
     const wrc_window *w = &ws->win[i];
-    const double complex *s = ws->s[i], *W = ws->W[i];
+    const double complex *W = ws->W[i];
+    double complex *s = ws->sx;
     size_t n = w->n;
+    memcpy(s, ws->s[i], n * sizeof(double complex));
+    /* which kinds of base function the groups use */
+    int used[3] = {0, 0, 0};
+    for (size_t g = 0; g < ng; g++) {
+        used[0] |= gr[g].d != 0.0;
+        used[1] |= gr[g].c != 0.0;
+        used[2] |= gr[g].b != 0.0;
+    }
     /* Left-half-plane poles of the continued transfer function (the contact
      * resonance) and their residues N(p)/Dt'(p).  Their pole parts are taken
      * out of the integrand on the contour and added back exactly as
-     * 2 Re(r e^{p t}), so the result does not depend on where the contour's
-     * ray passes the pole, however close. */
+     * 2 Re(r e^{p t}) = Im(2i r e^{p t}): as extra "nodes" s = p of the same
+     * exponential sum, so the result does not depend on where the contour's
+     * ray passes the pole, however close, and costs no extra exponentials. */
     double complex p[MAX_POLES], res[MAX_POLES][3];
     size_t np = 0;
     int st = wrc_left_poles(sys, p, MAX_POLES, &np);
@@ -179,16 +192,25 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
         double complex N[3], Dt;
         base_num(sys, out, s[k], N, &Dt);
         for (int q = 0; q < 3; q++) {
+            if (!used[q]) {
+                ws->g[q][k] = 0.0;
+                continue;
+            }
             double complex G = N[q] / Dt;
             for (size_t j = 0; j < np; j++)
                 G -= res[j][q] / (s[k] - p[j]) + conj(res[j][q]) / (s[k] - conj(p[j]));
             ws->g[q][k] = W[k] * G;
         }
     }
+    for (size_t j = 0; j < np; j++) {
+        s[n + j] = p[j];
+        for (int q = 0; q < 3; q++) ws->g[q][n + j] = 2.0 * I * res[j][q];
+    }
+    size_t nn = n + np;
 
     /* walk through t (sorted) with the active prefix of groups */
     size_t j = 0, m = 0; /* m: number of contour-active groups */
-    memset(ws->C, 0, n * sizeof(double complex));
+    memset(ws->C, 0, nn * sizeof(double complex));
     double tau_ref = 0.0;
     while (j < nt) {
         /* advance m to all groups with tau_g + tmin <= t_j */
@@ -196,9 +218,9 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
         while (m_new < ng && gr[m_new].tau + ws->tmin <= t[j]) m_new++;
         for (; m < m_new; m++) {
             const group *g = &gr[m];
-            for (size_t k = 0; k < n; k++) {
+            for (size_t k = 0; k < nn; k++) {
                 double complex Gk = g->d * ws->g[0][k] + g->c * ws->g[1][k] + g->b * ws->g[2][k];
-                ws->C[k] = ws->C[k] * cexp(s[k] * (g->tau - tau_ref)) + Gk;
+                ws->C[k] = (m == 0 ? 0.0 : ws->C[k] * cexp(s[k] * (g->tau - tau_ref))) + Gk;
             }
             tau_ref = g->tau;
         }
@@ -214,17 +236,7 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
                 ws->ntmp = len;
             }
             for (size_t q = 0; q < len; q++) ws->tmp[q] = t[j + q] - tau_ref;
-            wrc_expsum_add(s, ws->C, n, ws->tmp, len, x + j);
-            for (size_t q = 0; q < len; q++) {
-                for (size_t gi = 0; gi < m; gi++) {
-                    double tt = t[j + q] - gr[gi].tau;
-                    for (size_t pj = 0; pj < np; pj++) {
-                        double complex r = gr[gi].d * res[pj][0] + gr[gi].c * res[pj][1] +
-                                           gr[gi].b * res[pj][2];
-                        x[j + q] += 2.0 * creal(r * cexp(p[pj] * tt));
-                    }
-                }
-            }
+            wrc_expsum_add(s, ws->C, nn, ws->tmp, len, x + j);
         }
         j = j1;
     }

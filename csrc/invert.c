@@ -402,7 +402,9 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
                 if (cabs(s[k]) * (double)q * h <= WRC_LAG_THETA) nc += 1.0;
                 else nf += 1.0;
             }
-            double w = nc * ((double)nt / q + WRC_LAG) + nf * (double)nt + 4.0 * WRC_LAG * (double)nt;
+            /* a node-step costs about as much as one multiply-add of the interpolation */
+            double w = nc * ((double)nt / q + WRC_LAG) + nf * (double)nt +
+                       0.25 * WRC_LAG * (double)nt * (double)(q - 1) / (double)q;
             if (w < 0.8 * wbest) {
                 wbest = w;
                 qbest = q;

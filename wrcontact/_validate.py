@@ -6,6 +6,7 @@ names the parameter and its valid range instead of returning NaN.
 """
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -46,8 +47,21 @@ def _compact(a):
     return a[tuple(slice(0, 1) if st == 0 else slice(None) for st in a.strides)]
 
 
+def _scalar(x):
+    """A plain Python or NumPy float/int scalar (not bool) as a float, else None."""
+    t = type(x)
+    if t is float or t is int or t is np.float64:
+        return float(x)
+    return None
+
+
 def real(name, x):
     """``x`` as a float64 array; finite, non-empty."""
+    v = _scalar(x)
+    if v is not None:  # fast path for scalars
+        if math.isfinite(v):
+            return np.float64(v)
+        raise ValueError(f"{name} must be finite (got {v})")
     a = _as_array(name, x, "real")
     c = _compact(a)
     if not np.all(np.isfinite(c)):
@@ -76,6 +90,9 @@ def _first_bad(a, mask):
 
 
 def positive(name, x, unit=""):
+    v = _scalar(x)
+    if v is not None and v > 0 and math.isfinite(v):
+        return np.float64(v)
     a = real(name, x)
     c = _compact(a)
     if not np.all(c > 0):
@@ -84,6 +101,9 @@ def positive(name, x, unit=""):
 
 
 def nonnegative(name, x, unit=""):
+    v = _scalar(x)
+    if v is not None and v >= 0 and math.isfinite(v):
+        return np.float64(v)
     a = real(name, x)
     c = _compact(a)
     if not np.all(c >= 0):
@@ -106,8 +126,7 @@ def in_range(name, x, lo, hi, lo_open=True, hi_open=True, unit="", what=None):
         rb = ")" if hi_open else "]"
         rng = what or f"{lb}{_fmt(lo)}, {_fmt(hi)}{rb}"
         bad = np.broadcast_to(a, ok.shape)[~ok].ravel()[0]
-        unit_txt = f" [{unit}]" if unit else ""
-        raise ValueError(f"{name}{unit_txt} must be in {rng} (got {bad})")
+        raise ValueError(f"{name} must be in {rng} (got {bad}{_u(unit)})")
     return a_full
 
 

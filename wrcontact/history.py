@@ -65,9 +65,19 @@ class History:
         return self.F + np.asarray(Q)[..., None] if np.ndim(Q) else self.F + Q
 
 
+_NCPU = max(1, min(os.cpu_count() or 1, 64))
+_DEFAULTS = []
+
+
+def _defaults():
+    """Table 1's Track and Wheel, built once (they are immutable)."""
+    if not _DEFAULTS:
+        _DEFAULTS.extend([Track(), Wheel()])
+    return _DEFAULTS
+
+
 def _default_threads():
-    n = os.cpu_count() or 1
-    return max(1, min(n, 64))
+    return _NCPU
 
 
 def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, contact="double",
@@ -117,8 +127,8 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     irregularity = Step() if irregularity is None else irregularity
     if not isinstance(irregularity, (Step, Kink, PiecewiseLinear)):
         raise TypeError("irregularity must be a Step, Kink or PiecewiseLinear")
-    track = Track() if track is None else track
-    wheel = Wheel() if wheel is None else wheel
+    track = _defaults()[0] if track is None else track
+    wheel = _defaults()[1] if wheel is None else wheel
     if not isinstance(track, Track):
         raise TypeError(f"track must be a wrcontact.Track, not {type(track).__name__}")
     if not isinstance(wheel, Wheel):
@@ -165,16 +175,22 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     K = np.shape(tau)[-1]
     N = int(np.prod(shape, dtype=np.int64)) if shape else 1
     nt = t.size
-    params = np.stack([np.broadcast_to(np.asarray(p, float), shape).ravel() for p in sysp], -1)
-    tau = np.broadcast_to(tau, shape + (K,)).reshape(N, K)
-    c = np.broadcast_to(c, shape + (K,)).reshape(N, K)
-    d = np.broadcast_to(d, shape + (K,)).reshape(N, K)
-    v0 = np.broadcast_to(v0, shape).reshape(N)
+    if shape == ():  # one parameter set: no broadcasting machinery
+        params = np.array([[float(p) for p in sysp]])
+        tau, c, d = (np.asarray(a, float).reshape(1, K) for a in (tau, c, d))
+        v0 = np.asarray(v0, float).reshape(1)
+    else:
+        params = np.stack([np.broadcast_to(np.asarray(p, float), shape).ravel() for p in sysp], -1)
+        tau = np.broadcast_to(tau, shape + (K,)).reshape(N, K)
+        c = np.broadcast_to(c, shape + (K,)).reshape(N, K)
+        d = np.broadcast_to(d, shape + (K,)).reshape(N, K)
+        v0 = np.broadcast_to(v0, shape).reshape(N)
     # terms sorted by delay for the C engine
-    order = np.argsort(tau, axis=1, kind="stable")
-    tau = np.take_along_axis(tau, order, 1)
-    c = np.take_along_axis(c, order, 1)
-    d = np.take_along_axis(d, order, 1)
+    if K > 1 and not np.all(tau[:, 1:] >= tau[:, :-1]):
+        order = np.argsort(tau, axis=1, kind="stable")
+        tau = np.take_along_axis(tau, order, 1)
+        c = np.take_along_axis(c, order, 1)
+        d = np.take_along_axis(d, order, 1)
 
     tf = t.ravel()
     presorted = tf.size < 2 or bool(np.all(tf[1:] >= tf[:-1]))
