@@ -319,17 +319,17 @@ static void uniform_sum(const double complex *s, const double complex *A, const 
 
 /* Node classes on a uniform grid of step h. */
 enum { CLS_SKIP = -1, CLS_FINE = 0, CLS_COARSE = 1 };
-#define WRC_LAG 16        /* Lagrange interpolation points on the coarse grid  */
-#define WRC_LAG_THETA 0.28 /* |s| q h at most this for a term to be interpolated */
+#define WRC_LAG 24        /* Lagrange interpolation points on the coarse grid  */
+#define WRC_LAG_THETA 0.45 /* |s| q h at most this for a term to be interpolated */
 #define WRC_QMAX 32
 
 /* f[j] += sum_k Im(A_k e^{s_k t_j}).
  *
  * Uniform t: terms that vary slowly over a stride of q points (|s| q h <=
- * 0.28) are summed on the coarse grid t0 + c q h (extended by 8 coarse
- * points beyond both ends) and interpolated to every point by 16-point
+ * 0.45) are summed on the coarse grid t0 + c q h (extended by 12 coarse
+ * points beyond both ends) and interpolated to every point by 24-point
  * Lagrange interpolation (exact at the coarse points; the error of each term
- * e^{st} is at most prod|u - i| (|s| q h)^16/16! <= 6.3e7 0.28^16/16! = 4e-15
+ * e^{st} is at most prod|u - i| (|s| q h)^24/24! <= 5.6e15 0.45^24/24! = 4e-17
  * of its size);
  * the other terms by the recurrence on every point; terms decaying faster
  * than e^{-1} per step by a short scalar recurrence.  q is chosen to

@@ -150,17 +150,23 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     irregularity.check(R)
 
     # shapes and sizes first, before anything of size N or nt is built
-    named = {"speed": np.shape(v), "wheel.R": np.shape(R)}
-    named.update({f"irregularity.{k}": np.shape(getattr(irregularity, k))
-                  for k in ("u0", "gamma", "u1", "v0_value") if hasattr(irregularity, k)})
-    named.update({"track.EI": np.shape(track.EI), "track.rhoA": np.shape(track.rhoA),
-                  "track.kf": np.shape(track.kf), "wheel.mass": np.shape(wheel.mass),
-                  "wheel.ksusp": np.shape(wheel.ksusp), "wheel.kH": np.shape(wheel.kH)})
-    try:
-        pshape = np.broadcast_shapes(*named.values())
-    except ValueError:
-        raise ValueError("sweep parameters do not broadcast together: "
-                         + ", ".join(f"{k} {s}" for k, s in named.items() if s)) from None
+    sweep_vals = [v, R, track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH]
+    sweep_vals += [getattr(irregularity, k) for k in ("u0", "gamma", "u1", "v0_value") if hasattr(irregularity, k)]
+    scalar_case = all(np.ndim(x) == 0 for x in sweep_vals)
+    if scalar_case:
+        pshape = ()
+    else:
+        named = {"speed": np.shape(v), "wheel.R": np.shape(R)}
+        named.update({f"irregularity.{k}": np.shape(getattr(irregularity, k))
+                      for k in ("u0", "gamma", "u1", "v0_value") if hasattr(irregularity, k)})
+        named.update({"track.EI": np.shape(track.EI), "track.rhoA": np.shape(track.rhoA),
+                      "track.kf": np.shape(track.kf), "wheel.mass": np.shape(wheel.mass),
+                      "wheel.ksusp": np.shape(wheel.ksusp), "wheel.kH": np.shape(wheel.kH)})
+        try:
+            pshape = np.broadcast_shapes(*named.values())
+        except ValueError:
+            raise ValueError("sweep parameters do not broadcast together: "
+                             + ", ".join(f"{k} {s}" for k, s in named.items() if s)) from None
     n_sets = math.prod(pshape)
     nvals = n_sets * t.size * len(outputs) * (2 if error else 1)
     if nvals > 2 ** 28 or t.size > 2 ** 28:  # 2 GB of results
@@ -171,7 +177,8 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     if contact == "single":
         v0 = np.zeros(np.shape(tau)[:-1])
     sysp = (track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH)
-    shape = np.broadcast_shapes(np.shape(tau)[:-1], np.shape(v0), *[np.shape(p) for p in sysp])
+    shape = () if scalar_case else np.broadcast_shapes(np.shape(tau)[:-1], np.shape(v0),
+                                                       *[np.shape(p) for p in sysp])
     K = np.shape(tau)[-1]
     N = int(np.prod(shape, dtype=np.int64)) if shape else 1
     nt = t.size

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
@@ -229,6 +230,12 @@ class Step:
 
     def _terms_v0(self, v, R):
         """(tau, c, d, v0) from the raw ufuncs, for inputs already validated."""
+        if np.ndim(self.u0) == 0 and np.ndim(v) == 0 and np.ndim(R) == 0:
+            u0, vv, RR = float(self.u0), float(v), float(R)
+            tB = math.sqrt(2.0 * RR * u0) / vv  # eq 7
+            c = u0 / tB
+            return (np.array([0.0, tB]), np.array([c, -c]), np.zeros(2),
+                    np.float64(vv * math.sqrt(2.0 * u0 / RR)))  # eq 2
         u0 = np.asarray(self.u0, float)
         tB = _core.step_tB(v, u0, R)
         c = u0 / tB
