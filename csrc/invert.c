@@ -474,73 +474,12 @@ int wrc_durbin_nodes(double sigma, double T, size_t N, double complex *s)
     return WRC_OK;
 }
 
-/* f(t) = (e^{sigma t}/T) Re[F_0/2 + sum_{k=1}^{N} F_k z^k],  z = e^{i pi t/T}
- * (the Fourier series of e^{-sigma t} f(t) on (0, 2T); Appendix B corrected:
- * the real part of the complex series, not Re F alone).  The partial sums of
- * this power series in z are accelerated by Wynn's epsilon algorithm on
- * complex numbers (its even columns are the Pade approximants of the series,
- * the idea of Crump 1976 and de Hoog et al. 1982).  ws: 4 (N + 1) doubles.
- * abserr: the difference of the last two even-column estimates, scaled like f. */
-int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, double t,
-                   double *f, double *abserr, double *ws, size_t nws)
-{
-    if (!(t > 0.0 && t < 2.0 * T) || N < 4) return WRC_EDOM;
-    if (nws < 4 * (N + 1)) return WRC_ENOMEM;
-    double complex *e = (double complex *)ws; /* epsilon table, one diagonal */
-    double complex *S = e + (N + 1);          /* partial sums */
-    double complex z = cexp(I * (WRC_PI * t / T)), zk = 1.0, acc = 0.5 * Fs[0];
-    S[0] = acc;
-    for (size_t k = 1; k <= N; k++) {
-        zk *= z;
-        if (k % 64 == 0) zk = cexp(I * (WRC_PI * t * (double)k / T)); /* re-seed */
-        acc += Fs[k] * zk;
-        S[k] = acc;
-    }
-    /* Wynn's epsilon table, column by column (two columns kept):
-     * eps_{k+1}^{(n)} = eps_{k-1}^{(n+1)} + 1/(eps_k^{(n+1)} - eps_k^{(n)}),
-     * eps_{-1} = 0, eps_0 = S.  The even columns' last entries are the Pade
-     * estimates; the one that changes least from the previous even column is
-     * returned (high columns can lose digits to cancellation). */
-    double complex best = S[N], last_even = S[N];
-    double err = INFINITY;
-    double complex *colm1 = e, *col = S;
-    size_t len = N + 1;
-    for (size_t i = 0; i < len; i++) colm1[i] = 0.0;
-    for (int k = 0; len > 1; ) {
-        int ok = 1;
-        for (size_t i = 0; i + 1 < len; i++) {
-            double complex d = col[i + 1] - col[i];
-            if (!(cabs(d) > 1e-300 * (1.0 + cabs(col[i])))) {
-                ok = 0;
-                break;
-            }
-            colm1[i] = colm1[i + 1] + 1.0 / d;
-        }
-        if (!ok) break;
-        len--;
-        k++;
-        double complex *sw = colm1;
-        colm1 = col;
-        col = sw;
-        if (k % 2 == 0) {
-            double complex est = col[len - 1];
-            if (!(isfinite(creal(est)) && isfinite(cimag(est)))) break;
-            double d = cabs(est - last_even);
-            if (d < err) {
-                err = d;
-                best = est;
-            }
-            last_even = est;
-        }
-    }
-    double scale = exp(sigma * t) / T;
-    *f = scale * creal(best);
-    if (abserr) *abserr = isfinite(err) ? scale * err : INFINITY;
-    return WRC_OK;
-}
-
-/* Wynn's epsilon on K complex partial sums S[0..K-1] (in place: uses S and e
- * as the two columns); the even-column estimate that changes least. */
+/* Wynn's epsilon algorithm on K complex partial sums S[0..K-1], column by
+ * column with two columns kept (S and e are overwritten):
+ * eps_{k+1}^{(n)} = eps_{k-1}^{(n+1)} + 1/(eps_k^{(n+1)} - eps_k^{(n)}),
+ * eps_{-1} = 0, eps_0 = S.  The last entries of the even columns are the
+ * Pade estimates; returns the one that changes least from the previous even
+ * column, and that change in *err. */
 static double complex wynn_best(double complex *S, double complex *e, size_t K, double *err)
 {
     double complex best = S[K - 1], last_even = S[K - 1];
@@ -576,6 +515,38 @@ static double complex wynn_best(double complex *S, double complex *e, size_t K, 
         }
     }
     return best;
+}
+
+/* f(t) = (e^{sigma t}/T) Re[F_0/2 + sum_{k=1}^{N} F_k z^k],  z = e^{i pi t/T}
+ * (the Fourier series of e^{-sigma t} f(t) on (0, 2T); Appendix B corrected:
+ * the real part of the complex series, not Re F alone).  The partial sums of
+ * this power series in z are accelerated by Wynn's epsilon algorithm on
+ * complex numbers (its even columns are the Pade approximants of the series,
+ * the idea of Crump 1976 and de Hoog et al. 1982).  ws: 4 (N + 1) doubles.
+ * abserr: the difference of the last two even-column estimates, scaled like f. */
+int wrc_durbin_sum(const double complex *Fs, size_t N, double sigma, double T, double t,
+                   double *f, double *abserr, double *ws, size_t nws)
+{
+    if (!(t > 0.0 && t < 2.0 * T) || N < 4) return WRC_EDOM;
+    if (nws < 4 * (N + 1)) return WRC_ENOMEM;
+    double complex *e = (double complex *)ws; /* epsilon table, one diagonal */
+    double complex *S = e + (N + 1);          /* partial sums */
+    double complex z = cexp(I * (WRC_PI * t / T)), zk = 1.0, acc = 0.5 * Fs[0];
+    S[0] = acc;
+    for (size_t k = 1; k <= N; k++) {
+        zk *= z;
+        if (k % 64 == 0) zk = cexp(I * (WRC_PI * t * (double)k / T)); /* re-seed */
+        acc += Fs[k] * zk;
+        S[k] = acc;
+    }
+    /* Wynn's epsilon table on all N + 1 partial sums (high columns can lose
+     * digits to cancellation: the even-column estimate that changes least) */
+    double err;
+    double complex best = wynn_best(S, e, N + 1, &err);
+    double scale = exp(sigma * t) / T;
+    *f = scale * creal(best);
+    if (abserr) *abserr = isfinite(err) ? scale * err : INFINITY;
+    return WRC_OK;
 }
 
 /* Durbin on the uniform grid t_j = t0 + j dt, j < nt, with the period chosen
