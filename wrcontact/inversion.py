@@ -88,7 +88,7 @@ def invert(func, t, method="auto", tol=1e-10, sigma_max=0.0, omega_max=0.0, pole
     error : bool
         Return (f, error_estimate).  For "window" the estimate is the largest of: the
         difference from the next finer node set, the difference from a second contour whose ray
-        is steeper (105 degrees: this exposes a pole missing from ``poles``), and the
+        is steeper (125 degrees, one level finer: this exposes a pole missing from ``poles``), and the
         rounding bound 1e-15 sum_k |W_k F(s_k) e^{s_k t}|.
     strict : bool
         Raise AccuracyError instead of warning when the estimate exceeds tol * max|f|.
@@ -196,8 +196,8 @@ def _window(func, t, sigma_max, omega_max, poles, level, theta, want_error):
         if want_error:
             lev2 = level + 1 if level < 3 else level - 1
             v1, _ = _window_once(func, ts[sl], tmin, tmax, sigma_max, omega_max, poles, lev2, th)
-            v2, _ = _window_once(func, ts[sl], tmin, tmax, sigma_max, omega_max, poles, level,
-                                 np.deg2rad(105.0))
+            v2, _ = _window_once(func, ts[sl], tmin, tmax, sigma_max, omega_max, poles, min(level + 1, 3),
+                                 np.deg2rad(125.0))
             est = np.maximum(np.maximum(np.abs(v - v1), np.abs(v - v2)), rnd)
         es[sl] = est
         j = k
