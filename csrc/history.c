@@ -34,28 +34,6 @@ struct wrc_history_ws {
     size_t ntmp;
 };
 
-/* numerator N and Dt of base(out, kind) = N/Dt for all three kinds. */
-static void base_num(const wrc_system *sys, int out, double complex s, double complex N[3],
-                     double complex *Dt)
-{
-    double m = sys->wheel.mw;
-    double complex Mk = m * s * s + sys->wheel.ksusp;
-    double complex R = wrc_receptance(&sys->track, s);
-    double complex P = 1.0 / sys->wheel.kH + R;
-    double complex A, B;
-    switch (out) {
-    case WRC_OUT_F:     A = Mk;          B = -m;          break;
-    case WRC_OUT_U:     A = 1.0;         B = m * P;       break;
-    case WRC_OUT_UDOT:  A = s;           B = m * s * P;   break;
-    case WRC_OUT_W0:    A = -R * Mk;     B = m * R;       break;
-    default:            A = -s * R * Mk; B = m * s * R;   break;
-    }
-    N[0] = A / s;
-    N[1] = A / (s * s);
-    N[2] = B;
-    *Dt = 1.0 + Mk * P;
-}
-
 /* Initial values x(0+) of L^-1[base(out, kind)] (initial-value theorem). */
 static double initial_value(const wrc_system *sys, int out, int kind)
 {
@@ -150,7 +128,7 @@ static double talbot_group(const wrc_system *sys, int out, const group *g, doubl
     double acc = 0.0;
     for (int k = 0; k < M; k++) {
         double complex N[3], Dt;
-        base_num(sys, out, s[k], N, &Dt);
+        wrc_base_num(sys, out, s[k], N, &Dt);
         double complex G = (g->d * N[0] + g->c * N[1] + g->b * N[2]) / Dt;
         acc += cimag(W[k] * G);
     }
@@ -185,12 +163,12 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
     if (st != WRC_OK) return st;
     for (size_t j = 0; j < np; j++) {
         double complex N[3], Dt, dD = wrc_Dt_ds(sys, p[j]);
-        base_num(sys, out, p[j], N, &Dt);
+        wrc_base_num(sys, out, p[j], N, &Dt);
         for (int q = 0; q < 3; q++) res[j][q] = N[q] / dD;
     }
     for (size_t k = 0; k < n; k++) {
         double complex N[3], Dt;
-        base_num(sys, out, s[k], N, &Dt);
+        wrc_base_num(sys, out, s[k], N, &Dt);
         for (int q = 0; q < 3; q++) {
             if (!used[q]) {
                 ws->g[q][k] = 0.0;

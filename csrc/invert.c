@@ -340,21 +340,30 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
     if (nt == 0 || n == 0) return;
     double h;
     if (!is_uniform(t, nt, &h)) {
+        /* log|A_k| once (-inf for a zero weight), then per time: drop terms below
+         * WRC_DROP times the largest |A_k e^{s_k t_j}| */
+        double labuf[1024];
+        double *la = (n <= 1024) ? labuf : malloc(n * sizeof(double));
+        for (size_t k = 0; k < n; k++) {
+            double a = cabs(A[k]);
+            double l = (a > 0.0) ? log(a) : -INFINITY;
+            if (la) la[k] = l;
+        }
         for (size_t j = 0; j < nt; j++) {
-            /* drop terms below WRC_DROP times the largest |A_k e^{s_k t_j}| */
             double lmax = -INFINITY;
             for (size_t k = 0; k < n; k++) {
-                double a = cabs(A[k]);
-                if (a > 0.0) lmax = fmax(lmax, log(a) + creal(s[k]) * t[j]);
+                double l = la ? la[k] : (cabs(A[k]) > 0.0 ? log(cabs(A[k])) : -INFINITY);
+                lmax = fmax(lmax, l + creal(s[k]) * t[j]);
             }
             double lcut = lmax + log(WRC_DROP), acc = 0.0;
             for (size_t k = 0; k < n; k++) {
-                double a = cabs(A[k]);
+                double l = la ? la[k] : (cabs(A[k]) > 0.0 ? log(cabs(A[k])) : -INFINITY);
                 double complex x = s[k] * t[j];
-                if (a > 0.0 && log(a) + creal(x) > lcut) acc += cimag(A[k] * cexp(x));
+                if (l + creal(x) > lcut) acc += cimag(A[k] * cexp(x));
             }
             f[j] += acc;
         }
+        if (la != labuf) free(la);
         return;
     }
     /* the largest term at the first time sets the drop level for the run */

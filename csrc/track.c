@@ -80,23 +80,31 @@ double complex wrc_W0(const wrc_system *sys, double complex s, double complex Z,
     return -wrc_receptance(&sys->track, s) * wrc_F(sys, s, Z, v0);
 }
 
-double complex wrc_base(const wrc_system *sys, int out, int kind, double complex s)
+int wrc_base_num(const wrc_system *sys, int out, double complex s, double complex N[3], double complex *Dt)
 {
     double m = sys->wheel.mw;
     double complex Mk = m * s * s + sys->wheel.ksusp;
     double complex R = wrc_receptance(&sys->track, s);
     double complex P = 1.0 / sys->wheel.kH + R;
-    double complex iDt = 1.0 / (1.0 + Mk * P);
     double complex A, B;
     switch (out) {
-    case WRC_OUT_F:     A = Mk * iDt;          B = -m * iDt;         break;
-    case WRC_OUT_U:     A = iDt;               B = m * P * iDt;      break;
-    case WRC_OUT_UDOT:  A = s * iDt;           B = m * s * P * iDt;  break;
-    case WRC_OUT_W0:    A = -R * Mk * iDt;     B = m * R * iDt;      break;
-    case WRC_OUT_W0DOT: A = -s * R * Mk * iDt; B = m * s * R * iDt;  break;
-    default: return NAN;
+    case WRC_OUT_F:     A = Mk;              B = -m;             break;
+    case WRC_OUT_U:     A = 1.0;             B = m * P;          break;
+    case WRC_OUT_UDOT:  A = s;               B = m * s * P;      break;
+    case WRC_OUT_W0:    A = -R * Mk;         B = m * R;          break;
+    case WRC_OUT_W0DOT: A = -s * R * Mk;     B = m * s * R;      break;
+    default: return WRC_EDOM;
     }
-    if (kind == 0) return A / s;
-    if (kind == 1) return A / (s * s);
-    return B;
+    N[0] = A / s;
+    N[1] = A / (s * s);
+    N[2] = B;
+    *Dt = 1.0 + Mk * P;
+    return WRC_OK;
+}
+
+double complex wrc_base(const wrc_system *sys, int out, int kind, double complex s)
+{
+    double complex N[3], Dt;
+    if (kind < 0 || kind > 2 || wrc_base_num(sys, out, s, N, &Dt)) return NAN;
+    return N[kind] / Dt;
 }

@@ -206,6 +206,9 @@ enum {
 };
 /* kind: 0 -> A_X(s)/s, 1 -> A_X(s)/s^2, 2 -> B_X(s). */
 double complex wrc_base(const wrc_system *sys, int out, int kind, double complex s);
+/* The three kinds at once as numerators over the common Dt: base = N[kind]/Dt
+ * (N and Dt have no poles at the suspension frequency).  WRC_EDOM for a bad out. */
+int wrc_base_num(const wrc_system *sys, int out, double complex s, double complex N[3], double complex *Dt);
 
 /* Trapped mode: the root w_t in (sqrt(k_susp/m), w_c) of D(i w) = 0 [rad/s]. */
 int wrc_trapped_mode(const wrc_system *sys, double *wt);

@@ -371,6 +371,20 @@ def _plain_log(axis):
     axis.set_minor_formatter(NullFormatter())
 
 
+def _axes(ax, xlabel, ylabel, title, logx, logy):
+    """Log scales with plain tick labels, axis labels and the title of a study plot."""
+    if logx:
+        ax.set_xscale("log")
+        _plain_log(ax.xaxis)
+    if logy:
+        ax.set_yscale("log")
+        _plain_log(ax.yaxis)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
 def plot_sweep(x, curves, xlabel, ylabel, title=None, ax=None, logx=False, logy=False, scale=1.0, styles=None):
     """Parameter-study curves: ``curves`` maps a label to y values over x.
 
@@ -385,16 +399,7 @@ def plot_sweep(x, curves, xlabel, ylabel, title=None, ax=None, logx=False, logy=
     for i, (lab, y) in enumerate(curves.items()):
         kw = (styles or {}).get(lab, {})
         ax.plot(x, np.asarray(y) * scale, lw=1.4, label=lab, **kw)
-    if logx:
-        ax.set_xscale("log")
-        _plain_log(ax.xaxis)
-    if logy:
-        ax.set_yscale("log")
-        _plain_log(ax.yaxis)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    if title:
-        ax.set_title(title, fontsize=10)
+    _axes(ax, xlabel, ylabel, title, logx, logy)
     ax.legend(fontsize=8)
     return fig
 
@@ -415,11 +420,5 @@ def plot_heatmap(x, y, values, xlabel, ylabel, clabel, title=None, ax=None, scal
     if contours is not None:
         cs = ax.contour(x, y, V, levels=contours, colors="w", linewidths=0.8)
         ax.clabel(cs, fontsize=7, fmt="%g")
-    if logy:
-        ax.set_yscale("log")
-        _plain_log(ax.yaxis)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    if title:
-        ax.set_title(title, fontsize=10)
+    _axes(ax, xlabel, ylabel, title, False, logy)
     return fig
