@@ -228,18 +228,26 @@ static int is_uniform(const double *t, size_t nt, double *dt)
 }
 
 /* The hot loop: m terms (m a multiple of WRC_LANES, zero-padded) advanced over
- * `len` uniform steps, f[j] += sum_i Im(A_i E_i), E_i <- E_i r_i.  WRC_LANES
- * independent partial sums break the dependence chain of the reduction and
- * vectorise without reassociation, so every build and ISA gives bit-identical
- * sums.  Compiled for AVX2 and for the baseline ISA, chosen at run time (no
- * -march=native in the build). */
+ * `len` uniform steps, f[j] += sum_i Im(E_i), E_i <- E_i r_i, where E_i
+ * carries its weight (E = A e^{st}): one add and one complex multiply per
+ * node-step.  WRC_LANES independent partial sums break the dependence chain
+ * of the reduction and vectorise without reassociation; they are added in a
+ * fixed tree order, so the result does not depend on the vector width.
+ * Compiled for AVX-512 and AVX2 (x86-64-v4/v3) and for the baseline ISA,
+ * chosen at run time by the CPU's features (no -march=native in the build;
+ * "arch=haswell" would dispatch on the CPU model, not on its features, and
+ * fall back to the baseline on every newer CPU).  FMA contraction on the
+ * v3/v4 paths changes the last bits of the sums against the baseline (below
+ * 1e-15 of the largest term). */
 #define WRC_LANES 16
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(WRC_NO_CLONES)
-__attribute__((target_clones("arch=haswell", "default")))
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(WRC_NO_CLONES) && \
+    __GNUC__ >= 12
+#define WRC_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define WRC_CLONES
 #endif
-static void advance(size_t m, size_t len, const double *restrict ar, const double *restrict ai,
-                    const double *restrict rr, const double *restrict ri, double *restrict er,
-                    double *restrict ei, double *restrict f)
+static inline void advance(size_t m, size_t len, const double *restrict rr, const double *restrict ri,
+                    double *restrict er, double *restrict ei, double *restrict f)
 {
     for (size_t j = 0; j < len; j++) {
         double acc[WRC_LANES] = {0.0};
@@ -247,93 +255,165 @@ static void advance(size_t m, size_t len, const double *restrict ar, const doubl
             for (size_t l = 0; l < WRC_LANES; l++) {
                 size_t i = i0 + l;
                 double xr = er[i], xi = ei[i];
-                acc[l] += ar[i] * xi + ai[i] * xr;
+                acc[l] += xi;
                 er[i] = xr * rr[i] - xi * ri[i];
                 ei[i] = xr * ri[i] + xi * rr[i];
             }
         }
-        double sum = 0.0;
-        for (size_t l = 0; l < WRC_LANES; l++) sum += acc[l];
-        f[j] += sum;
+        double a4[4];
+        for (size_t l = 0; l < 4; l++) a4[l] = (acc[l] + acc[l + 4]) + (acc[l + 8] + acc[l + 12]);
+        f[j] += (a4[0] + a4[1]) + (a4[2] + a4[3]);
     }
 }
 
-/* Uniform-grid kernel: f[j] += sum over selected k of Im(A_k e^{s_k (t0 + j h)}),
- * j < nt.  sel(k) is given by the class array: cls[k] == want.  e^{s t} is
- * advanced by one complex multiplication per step; seeds every WRC_RESEED
- * steps come from multiplying by e^{s WRC_RESEED h} (two cexp per node in
- * all).  Terms below floor_ are dropped. */
-static void uniform_sum(const double complex *s, const double complex *A, const signed char *cls,
-                        int want, size_t n, double t0, double h, size_t nt, double floor_, double *f)
-{
-    double er[WRC_CHUNK], ei[WRC_CHUNK], rr[WRC_CHUNK], ri[WRC_CHUNK];
-    double ar[WRC_CHUNK], ai[WRC_CHUNK], lcut[WRC_CHUNK];
-    double sr[WRC_CHUNK], si[WRC_CHUNK], Rr[WRC_CHUNK], Ri[WRC_CHUNK], qr[WRC_CHUNK], qi[WRC_CHUNK];
-    size_t k = 0;
-    while (k < n) {
-        size_t m = 0;
-        int growing = 0;
-        for (; k < n && m < WRC_CHUNK; k++) {
-            if (cls[k] != want) continue;
-            double a = cabs(A[k]);
-            double complex r = cexp(s[k] * h);
-            rr[m] = creal(r); ri[m] = cimag(r);
-            ar[m] = creal(A[k]); ai[m] = cimag(A[k]);
-            lcut[m] = log(floor_ / a);
-            sr[m] = creal(s[k]); si[m] = cimag(s[k]);
-            if (creal(s[k]) > 0.0) growing = 1;
-            m++;
-        }
-        if (m == 0) break;
-        size_t m0 = m;
-        while (m % WRC_LANES) { /* zero padding: contributes exactly 0 */
-            ar[m] = ai[m] = 0.0; rr[m] = 1.0; ri[m] = 0.0; sr[m] = si[m] = 0.0;
-            lcut[m] = -INFINITY;
-            m++;
-        }
-        for (size_t i = 0; i < m; i++) {
-            double complex R = cexp((sr[i] + I * si[i]) * (h * WRC_RESEED));
-            double complex q = cexp((sr[i] + I * si[i]) * t0);
-            Rr[i] = creal(R); Ri[i] = cimag(R); qr[i] = creal(q); qi[i] = cimag(q);
-        }
-        for (size_t j = 0; j < nt; j += WRC_RESEED) {
-            double tj = t0 + h * (double)j;
-            int alive = 0;
-            for (size_t i = 0; i < m; i++) {
-                if (i >= m0 || sr[i] * tj < lcut[i]) {
-                    er[i] = ei[i] = 0.0;
-                } else {
-                    er[i] = qr[i]; ei[i] = qi[i];
-                    alive = 1;
-                }
-                double xr = qr[i] * Rr[i] - qi[i] * Ri[i];
-                qi[i] = qr[i] * Ri[i] + qi[i] * Rr[i];
-                qr[i] = xr;
-            }
-            if (!alive && !growing) break; /* Re s <= 0: they only decay further */
-            size_t len = (nt - j < WRC_RESEED) ? nt - j : WRC_RESEED;
-            advance(m, len, ar, ai, rr, ri, er, ei, f + j);
-        }
-    }
-}
+/* Per-node data of a uniform run, computed once per call. */
+typedef struct {
+    double la;   /* log|A_k| */
+    double as;   /* |s_k| [1/s] */
+    double life; /* steps of the fine grid before |A_k e^{s_k t}| < floor (nt when Re s >= 0) */
+    size_t k;    /* node index */
+    int cls;     /* CLS_* */
+} node_info;
 
 /* Node classes on a uniform grid of step h. */
-enum { CLS_SKIP = -1, CLS_FINE = 0, CLS_COARSE = 1 };
+enum { CLS_SKIP = -1, CLS_FINE = 0, CLS_COARSE = 1, CLS_FAST = 2 };
+
+/* Steps j = 0, 1, ... of the grid t0 + j h (at most nt) at which Re(s) t + log|A| >= lfloor. */
+static double node_life(double sr, double la, double t0, double h, size_t nt, double lfloor)
+{
+    if (!(sr < 0.0)) return (la >= lfloor || sr > 0.0) ? (double)nt : 0.0;
+    double jl = floor(((lfloor - la) / sr - t0) / h) + 1.0;
+    return (jl < 0.0) ? 0.0 : (jl < (double)nt ? jl : (double)nt);
+}
+
+static int by_life(const void *a, const void *b)
+{
+    const node_info *x = a, *y = b;
+    if (x->life != y->life) return (x->life < y->life) ? 1 : -1; /* longest first */
+    return (x->k > y->k) - (x->k < y->k);                        /* then by index: a total order */
+}
+
+/* Uniform-grid kernel: f[j] += sum_i Im(A_k e^{s_k (t0 + j h)}), j < nt, over
+ * the nodes k = nd[i].k, i < m, whose lifetimes on this grid are life[i],
+ * sorted longest first.  e^{s t} is advanced by one complex multiplication
+ * per step; seeds every WRC_RESEED steps come from multiplying by
+ * e^{s WRC_RESEED h} (three cexp per node in all).  Because of the order,
+ * the live nodes of a chunk are a prefix of it and only that prefix (rounded
+ * up to WRC_LANES) is advanced, checked every WRC_SUB steps: on the paper's
+ * window this halves the node-steps against advancing every node to the end. */
+#define WRC_SUB 32
+WRC_CLONES
+static void uniform_sum(const double complex *s, const double complex *A, const node_info *nd,
+                        const double *life, size_t nsel, double t0, double h, size_t nt, double *f)
+{
+    double er[WRC_CHUNK], ei[WRC_CHUNK], rr[WRC_CHUNK], ri[WRC_CHUNK];
+    double ar[WRC_CHUNK], ai[WRC_CHUNK], lf[WRC_CHUNK];
+    double Rr[WRC_CHUNK], Ri[WRC_CHUNK], qr[WRC_CHUNK], qi[WRC_CHUNK];
+    for (size_t pos = 0; pos < nsel;) {
+        size_t m = 0;
+        for (; pos < nsel && m < WRC_CHUNK; pos++, m++) {
+            size_t k = nd[pos].k;
+            double complex r = cexp(s[k] * h), R = cexp(s[k] * (h * WRC_RESEED)), q = cexp(s[k] * t0);
+            rr[m] = creal(r); ri[m] = cimag(r);
+            ar[m] = creal(A[k]); ai[m] = cimag(A[k]);
+            Rr[m] = creal(R); Ri[m] = cimag(R); qr[m] = creal(q); qi[m] = cimag(q);
+            lf[m] = life[pos];
+        }
+        size_t m0 = m;
+        while (m % WRC_LANES) { /* zero padding: contributes exactly 0 */
+            ar[m] = ai[m] = 0.0; rr[m] = 1.0; ri[m] = 0.0;
+            Rr[m] = 1.0; Ri[m] = 0.0; qr[m] = qi[m] = 0.0;
+            lf[m] = 0.0;
+            m++;
+        }
+        for (size_t j = 0; j < nt; j += WRC_SUB) {
+            size_t ma = m0; /* one past the last node alive at step j */
+            while (ma > 0 && !(lf[ma - 1] > (double)j)) ma--;
+            if (ma == 0) break; /* lifetimes only end */
+            size_t mp = (ma + WRC_LANES - 1) / WRC_LANES * WRC_LANES;
+            if (j % WRC_RESEED == 0) {
+                for (size_t i = 0; i < mp; i++) {
+                    if (lf[i] > (double)j) { /* E = A e^{s t} */
+                        er[i] = ar[i] * qr[i] - ai[i] * qi[i];
+                        ei[i] = ar[i] * qi[i] + ai[i] * qr[i];
+                    } else {
+                        er[i] = ei[i] = 0.0;
+                    }
+                    double xr = qr[i] * Rr[i] - qi[i] * Ri[i];
+                    qi[i] = qr[i] * Ri[i] + qi[i] * Rr[i];
+                    qr[i] = xr;
+                }
+            }
+            size_t len = (nt - j < WRC_SUB) ? nt - j : WRC_SUB;
+            advance(mp, len, rr, ri, er, ei, f + j);
+        }
+    }
+}
+
 #define WRC_LAG 24        /* Lagrange interpolation points on the coarse grid  */
 #define WRC_LAG_THETA 0.45 /* |s| q h at most this for a term to be interpolated */
 #define WRC_QMAX 32
 
+/* f[c q] += sum_m w[m] g[c + m], c < ncr (f already offset by r): for all
+ * cells at once, so it vectorises over c without a reduction. */
+WRC_CLONES
+static void lagrange_pass(size_t ncr, const double *w, const double *g, double *restrict acc,
+                          double *restrict f, size_t q)
+{
+    for (size_t c = 0; c < ncr; c++) acc[c] = 0.0;
+    for (int m = 0; m < WRC_LAG; m++) {
+        const double wm = w[m], *gs = g + m;
+        for (size_t c = 0; c < ncr; c++) acc[c] += wm * gs[c];
+    }
+    for (size_t c = 0; c < ncr; c++) f[c * q] += acc[c];
+}
+
+/* The coarse part: nodes nd[0..nc) summed on the grid t0 + (c - ext) q h,
+ * c < ncg, then interpolated to every fine point by 24-point Lagrange
+ * interpolation.  Returns 0, or -1 without memory (nothing added). */
+static int coarse_sum(const double complex *s, const double complex *A, node_info *nd, size_t nc,
+                      double *life, double t0, double h, size_t nt, size_t q, double lfloor, double *f)
+{
+    size_t ext = WRC_LAG / 2, ncg = (nt - 1) / q + 1 + 2 * ext + 1, ncell = (nt - 1) / q + 1;
+    double tc0 = t0 - (double)(ext * q) * h, hc = (double)q * h;
+    double *g = calloc(ncg + ncell, sizeof(double));
+    if (!g) return -1;
+    double *acc = g + ncg;
+    for (size_t i = 0; i < nc; i++) life[i] = node_life(creal(s[nd[i].k]), nd[i].la, tc0, hc, ncg, lfloor);
+    uniform_sum(s, A, nd, life, nc, tc0, hc, ncg, g);
+    /* Lagrange weights for the q fractional offsets u = 11 + r/q of the stencil
+     * 0..23, barycentric: w_m = P(u) lam_m / (u - m), P(u) = prod_l (u - l),
+     * lam_m = 1 / prod_{l != m} (m - l) = (-1)^(23-m) / (m! (23-m)!) */
+    double lam[WRC_LAG], wl[WRC_QMAX][WRC_LAG];
+    for (int m = 0; m < WRC_LAG; m++) {
+        double p = 1.0;
+        for (int l = 0; l < WRC_LAG; l++)
+            if (l != m) p *= (double)(m - l);
+        lam[m] = 1.0 / p;
+    }
+    for (size_t r = 1; r < q; r++) {
+        double u = (double)(WRC_LAG / 2 - 1) + (double)r / (double)q, P = 1.0;
+        for (int l = 0; l < WRC_LAG; l++) P *= u - (double)l;
+        for (int m = 0; m < WRC_LAG; m++) wl[r][m] = P * lam[m] / (u - (double)m);
+    }
+    for (size_t c = 0; c < ncell; c++) f[c * q] += g[c + ext];
+    for (size_t r = 1; r < q && r < nt; r++)
+        lagrange_pass((nt - 1 - r) / q + 1, wl[r], g + ext - (WRC_LAG / 2 - 1), acc, f + r, q);
+    free(g);
+    return 0;
+}
+
 /* f[j] += sum_k Im(A_k e^{s_k t_j}).
  *
- * Uniform t: terms that vary slowly over a stride of q points (|s| q h <=
- * 0.45) are summed on the coarse grid t0 + c q h (extended by 12 coarse
- * points beyond both ends) and interpolated to every point by 24-point
- * Lagrange interpolation (exact at the coarse points; the error of each term
- * e^{st} is at most prod|u - i| (|s| q h)^24/24! <= 5.6e15 0.45^24/24! = 4e-17
- * of its size);
- * the other terms by the recurrence on every point; terms decaying faster
- * than e^{-1} per step by a short scalar recurrence.  q is chosen to
- * minimise a work estimate.  Non-uniform t: direct cexp. */
+ * Uniform t: terms below WRC_DROP times the largest term at t_0 are dropped
+ * (each node gets a lifetime); terms decaying faster than e^{-1} per step go
+ * by a short scalar recurrence; terms that vary slowly over a stride of q
+ * points (|s| q h <= 0.45) are summed on the coarse grid t0 + c q h (extended
+ * by 12 coarse points beyond both ends) and interpolated to every point by
+ * 24-point Lagrange interpolation (exact at the coarse points; the error of
+ * each term e^{st} is at most prod|u - i| (|s| q h)^24/24! <= 5.6e15
+ * 0.45^24/24! = 4e-17 of its size); the others by the recurrence on every
+ * point.  q minimises a work estimate.  Non-uniform t: direct cexp. */
 static void expsum_add(const double complex *s, const double complex *A, size_t n,
                        const double *t, size_t nt, double *f)
 {
@@ -366,99 +446,94 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
         if (la != labuf) free(la);
         return;
     }
-    /* the largest term at the first time sets the drop level for the run */
-    double lmax = -INFINITY;
-    for (size_t k = 0; k < n; k++) {
-        double a = cabs(A[k]);
-        if (a > 0.0) lmax = fmax(lmax, log(a) + creal(s[k]) * t[0]);
-    }
-    if (!isfinite(lmax)) return;
-    double floor_ = exp(lmax + log(WRC_DROP));
-    /* nodes decaying faster than e^{-1} per step: scalar recurrence until negligible */
-    signed char clsbuf[1024];
-    signed char *cls = (n <= sizeof clsbuf) ? clsbuf : malloc(n);
-    if (!cls) { /* fall back to the plain kernel on every node without classes */
+    node_info ndbuf[512];
+    double lifebuf[512];
+    node_info *nd = (n <= 512) ? ndbuf : malloc(n * sizeof *nd);
+    double *life = (n <= 512) ? lifebuf : malloc(n * sizeof *life);
+    if (!nd || !life) { /* no memory for the plan: every node directly at every point */
+        if (nd != ndbuf) free(nd);
+        if (life != lifebuf) free(life);
         for (size_t j = 0; j < nt; j++)
             for (size_t k = 0; k < n; k++) f[j] += cimag(A[k] * cexp(s[k] * t[j]));
         return;
     }
+    /* the largest term at the first time sets the drop level for the run */
+    double lmax = -INFINITY;
     for (size_t k = 0; k < n; k++) {
-        double a = cabs(A[k]);
-        cls[k] = CLS_FINE;
-        if (!(a > 0.0)) {
-            cls[k] = CLS_SKIP;
-            continue;
-        }
-        if (!(creal(s[k]) * h < -1.0)) continue;
-        cls[k] = CLS_SKIP;
-        if (creal(s[k]) * t[0] < log(floor_ / a)) continue;
-        double complex r = cexp(s[k] * h), e = A[k] * cexp(s[k] * t[0]);
-        for (size_t j = 0; j < nt && cabs(e) > floor_; j++) {
-            f[j] += cimag(e);
-            e *= r;
-        }
+        double a = cabs(A[k]), sr = creal(s[k]), si = cimag(s[k]);
+        nd[k].k = k;
+        nd[k].la = (a > 0.0) ? log(a) : -INFINITY;
+        nd[k].as = sqrt(sr * sr + si * si);
+        if (a > 0.0) lmax = fmax(lmax, nd[k].la + sr * t[0]);
     }
-    /* choose the stride q: work ~ n_coarse (nt/q + 16) + n_fine nt + 16 nt */
+    if (!isfinite(lmax)) goto done;
+    double lfloor = lmax + log(WRC_DROP);
+    double wfine = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        double sr = creal(s[k]);
+        nd[k].life = node_life(sr, nd[k].la, t[0], h, nt, lfloor);
+        nd[k].cls = (nd[k].life > 0.0) ? (sr * h < -1.0 ? CLS_FAST : CLS_FINE) : CLS_SKIP;
+        if (nd[k].cls == CLS_FAST) {
+            /* decaying faster than e^{-1} per step: scalar recurrence while alive */
+            double complex r = cexp(s[k] * h), e = A[k] * cexp(s[k] * t[0]);
+            for (size_t j = 0; j < (size_t)nd[k].life; j++) {
+                f[j] += cimag(e);
+                e *= r;
+            }
+        }
+        if (nd[k].cls == CLS_FINE) wfine += nd[k].life;
+    }
+    /* the stride q: work ~ sum of node-steps (life / q on the coarse grid, plus
+     * its 24-point margin) + the interpolation, about 0.1 node-steps per
+     * multiply-add (it vectorises without a reduction) */
     size_t qbest = 1;
-    double wbest = 0.0;
-    for (size_t k = 0; k < n; k++) wbest += (cls[k] == CLS_FINE);
-    wbest *= (double)nt;
+    double wbest = wfine;
     if (nt >= 4 * WRC_LAG) {
         for (size_t q = 2; q <= WRC_QMAX; q *= 2) {
-            double nc = 0.0, nf = 0.0;
+            double w = 0.1 * WRC_LAG * (double)nt * (double)(q - 1) / (double)q;
             for (size_t k = 0; k < n; k++) {
-                if (cls[k] != CLS_FINE) continue;
-                if (cabs(s[k]) * (double)q * h <= WRC_LAG_THETA) nc += 1.0;
-                else nf += 1.0;
+                if (nd[k].cls != CLS_FINE) continue;
+                w += (nd[k].as * (double)q * h <= WRC_LAG_THETA) ? nd[k].life / (double)q + WRC_LAG
+                                                                 : nd[k].life;
             }
-            /* a node-step costs about as much as one multiply-add of the interpolation */
-            double w = nc * ((double)nt / q + WRC_LAG) + nf * (double)nt +
-                       0.25 * WRC_LAG * (double)nt * (double)(q - 1) / (double)q;
             if (w < 0.8 * wbest) {
                 wbest = w;
                 qbest = q;
             }
         }
     }
-    if (qbest > 1) {
-        size_t q = qbest;
-        for (size_t k = 0; k < n; k++)
-            if (cls[k] == CLS_FINE && cabs(s[k]) * (double)q * h <= WRC_LAG_THETA) cls[k] = CLS_COARSE;
-        /* coarse grid c = -8 .. nc+8, time t0 + (c) q h */
-        size_t ext = WRC_LAG / 2, ncg = (nt - 1) / q + 1 + 2 * ext + 1;
-        double *g = calloc(ncg, sizeof(double));
-        if (g) {
-            uniform_sum(s, A, cls, CLS_COARSE, n, t[0] - (double)(ext * q) * h, (double)q * h, ncg, floor_, g);
-            /* Lagrange weights for the q fractional offsets (uniform nodes 0..15) */
-            double wl[WRC_QMAX][WRC_LAG];
-            for (size_t r = 0; r < q; r++) {
-                double u = (double)(WRC_LAG / 2 - 1) + (double)r / (double)q; /* position in the stencil */
-                for (int m = 0; m < WRC_LAG; m++) {
-                    double w = 1.0;
-                    for (int l = 0; l < WRC_LAG; l++)
-                        if (l != m) w *= (u - l) / (double)(m - l);
-                    wl[r][m] = w;
-                }
-            }
-            for (size_t j = 0; j < nt; j++) {
-                size_t c = j / q, r = j % q;
-                if (r == 0) {
-                    f[j] += g[c + ext];
-                    continue;
-                }
-                const double *gs = g + c + ext - (WRC_LAG / 2 - 1);
-                double acc = 0.0;
-                for (int m = 0; m < WRC_LAG; m++) acc += wl[r][m] * gs[m];
-                f[j] += acc;
-            }
-            free(g);
-        } else {
-            for (size_t k = 0; k < n; k++)
-                if (cls[k] == CLS_COARSE) cls[k] = CLS_FINE;
+    for (size_t k = 0; k < n; k++)
+        if (nd[k].cls == CLS_FINE && qbest > 1 && nd[k].as * (double)qbest * h <= WRC_LAG_THETA)
+            nd[k].cls = CLS_COARSE;
+    /* coarse nodes first, then fine, each longest-lived first */
+    size_t nc = 0, nf = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (nd[k].cls == CLS_COARSE) {
+            node_info x = nd[k];
+            nd[k] = nd[nc];
+            nd[nc++] = x;
         }
     }
-    uniform_sum(s, A, cls, CLS_FINE, n, t[0], h, nt, floor_, f);
-    if (cls != clsbuf) free(cls);
+    for (size_t k = nc; k < n; k++) {
+        if (nd[k].cls == CLS_FINE) {
+            node_info x = nd[k];
+            nd[k] = nd[nc + nf];
+            nd[nc + nf++] = x;
+        }
+    }
+    qsort(nd, nc, sizeof *nd, by_life);
+    qsort(nd + nc, nf, sizeof *nd, by_life);
+    if (nc > 0 && coarse_sum(s, A, nd, nc, life, t[0], h, nt, qbest, lfloor, f) != 0) {
+        /* no memory for the coarse grid: those nodes on the fine grid too */
+        nf += nc;
+        nc = 0;
+        qsort(nd, nf, sizeof *nd, by_life);
+    }
+    for (size_t i = 0; i < nf; i++) life[i] = nd[nc + i].life;
+    uniform_sum(s, A, nd + nc, life, nf, t[0], h, nt, f);
+done:
+    if (nd != ndbuf) free(nd);
+    if (life != lifebuf) free(life);
 }
 
 void wrc_expsum(const double complex *s, const double complex *A, size_t n,

@@ -1,0 +1,99 @@
+"""The exponential-sum kernel f(t_j) = sum_k Im(A_k e^{s_k t_j}) (csrc/invert.c, _core.expsum)
+against a direct NumPy evaluation.
+
+The uniform-grid path has several branches, all exercised here: the scalar recurrence for nodes
+decaying faster than e^-1 per step, the lifetime-sorted recurrence (live prefix of each chunk), the
+coarse grid with 24-point Lagrange interpolation (chosen when nt >= 96 and enough nodes vary
+slowly), reseeding every 128 steps, node counts above the stack buffers (256 and 512 nodes) and
+zero weights.  The tolerance is the kernel's error bound: rounding, 64 ulps of
+sum_k |A_k| e^{Re s_k t} (1 + |s_k t|) (the phase s t itself carries |s t| ulps, in any method), plus
+the terms it drops by design, each below 1e-18 of the largest term at the first time."""
+import numpy as np
+import pytest
+
+from wrcontact import _core
+
+
+def direct(s, A, t):
+    return np.imag(np.exp(np.multiply.outer(t, s)) @ A)
+
+
+EPS = np.finfo(float).eps
+
+
+def bound(s, A, t):
+    """The error bound of _core.expsum at each t (see the module docstring)."""
+    st = np.multiply.outer(t, s)
+    mag = np.abs(A)[None, :] * np.exp(st.real)
+    drop = 1e-18 * s.size * np.max(np.abs(A) * np.exp(s.real * t[0])) if t.size else 0.0
+    return 64 * EPS * np.sum(mag * (1.0 + np.abs(st)), axis=1) + drop
+
+
+def check(s, A, t):
+    f = _core.expsum(s, A, t)
+    err = np.abs(f - direct(s, A, t))
+    b = bound(s, A, t)
+    assert np.all(err <= b), (np.max(err / np.where(b > 0, b, 1.0)), int(np.argmax(err - b)))
+    return f
+
+
+def random_nodes(rng, n, h, tmax):
+    """A mix: slowly varying (coarse), fast oscillating (fine), fast decaying, growing, zero."""
+    kind = rng.integers(0, 5, n)
+    re = np.where(kind == 0, rng.uniform(-1, 1, n) * 5 / tmax,          # slow, ~neutral
+         np.where(kind == 1, -rng.uniform(0, 1, n) * 50 / tmax,        # decaying over the window
+         np.where(kind == 2, -rng.uniform(1.5, 30, n) / h,             # faster than e^-1 per step
+                  rng.uniform(0, 1, n) * 9 / tmax)))                   # growing like sigma0
+    im = np.where(kind == 0, rng.uniform(0, 0.1, n) / h, rng.uniform(0, 2.5, n) / h)
+    A = rng.normal(size=n) + 1j * rng.normal(size=n)
+    A[kind == 4] = 0.0
+    return re + 1j * im, A
+
+
+@pytest.mark.parametrize("nt", [1, 2, 3, 50, 95, 96, 97, 500, 2000, 4099])
+@pytest.mark.parametrize("n", [1, 17, 241, 300, 700])
+def test_uniform_grid_matches_direct_sum(nt, n):
+    rng = np.random.default_rng(1000 * n + nt)
+    tmax = 0.2
+    t = np.linspace(1e-4, tmax, nt)
+    h = (tmax - 1e-4) / max(nt - 1, 1)
+    s, A = random_nodes(rng, n, h, tmax)
+    check(s, A, t)
+
+
+def test_nonuniform_grid_matches_direct_sum():
+    rng = np.random.default_rng(7)
+    t = np.sort(rng.uniform(1e-4, 0.2, 777))
+    s, A = random_nodes(rng, 241, 1e-4, 0.2)
+    check(s, A, t)
+
+
+def test_model_window_nodes_match_direct_sum():
+    """The paper's case: window nodes, the contact-force base function for a ramp."""
+    from wrcontact import Track, Wheel
+    tr, wh = Track(), Wheel()
+    par = (tr.EI, tr.rhoA, tr.kf, wh.mass, wh.ksusp, wh.kH)
+    wc = float(np.sqrt(tr.kf / tr.rhoA))
+    for nt, tmax in [(2000, 0.2), (20000, 0.2), (300, 0.01)]:
+        t = np.linspace(tmax / 2000, tmax, nt)
+        s, W, _ = _core.window_nodes(tmax / 2000, tmax, 0.0, wc, 2, 0.0)
+        A = W * _core.base(s, 0, 1, *par)
+        check(s, A, t)
+
+
+def test_repeatable_and_order_independent_of_calls():
+    rng = np.random.default_rng(3)
+    t = np.linspace(0.0, 0.2, 2000)
+    s, A = random_nodes(rng, 241, 1e-4, 0.2)
+    f1 = _core.expsum(s, A, t)
+    f2 = _core.expsum(s, A, t)
+    assert np.array_equal(f1, f2)
+
+
+def test_single_growing_node_is_exact_to_rounding():
+    """A known sum: one node, f = Im(A e^{st}) at 5000 points (recurrence + reseeds)."""
+    s = np.array([40.0 + 900.0j])
+    A = np.array([0.3 - 0.7j])
+    t = np.linspace(0.0, 0.2, 5000)
+    ref = np.imag(A[0] * np.exp(s[0] * t))
+    assert np.max(np.abs(_core.expsum(s, A, t) - ref)) < 1e-13 * np.max(np.abs(A[0] * np.exp(s[0].real * t)))
