@@ -21,6 +21,18 @@
 #define TALBOT_M 22
 #define MAX_POLES 4
 
+/* Node values of one system and output on one window, kept while the
+ * parameter sets of a sweep share the track and wheel: W_k G_q(s_k) with the
+ * pole parts taken out (q = the three kinds of base function), then the pole
+ * weights 2i res after them, and the poles. */
+typedef struct {
+    int valid;
+    wrc_system sys;
+    double complex *g[3]; /* n + MAX_POLES each */
+    double complex p[MAX_POLES];
+    size_t np;
+} node_values;
+
 struct wrc_history_ws {
     wrc_window win[2];   /* [0] the level asked for, [1] the next finer one, for the error */
     int nwin;
@@ -28,18 +40,29 @@ struct wrc_history_ws {
     size_t cap;          /* nodes allocated per window */
     double complex *s[2], *W[2];
     double complex *sx;   /* nodes of the window in use, then the poles (scratch) */
-    double complex *g[3]; /* base values per kind at the nodes (scratch) */
+    node_values val[2][WRC_NOUT];
     double complex *C;    /* combined weights */
     double *tmp;          /* nt-sized scratch grows on demand */
     size_t ntmp;
 };
-
 /* Initial values x(0+) of L^-1[base(out, kind)] (initial-value theorem). */
 static double initial_value(const wrc_system *sys, int out, int kind)
 {
     if (out == WRC_OUT_F && kind == 0) return sys->wheel.kH;
     if (out == WRC_OUT_UDOT && kind == 2) return 1.0;
     return 0.0;
+}
+
+static int alloc_buffers(wrc_history_ws *ws)
+{
+    for (int i = 0; i < ws->nwin; i++) {
+        ws->s[i] = malloc(ws->cap * sizeof(double complex));
+        ws->W[i] = malloc(ws->cap * sizeof(double complex));
+        if (!ws->s[i] || !ws->W[i]) return WRC_ENOMEM;
+    }
+    if (!(ws->C = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) return WRC_ENOMEM;
+    if (!(ws->sx = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) return WRC_ENOMEM;
+    return WRC_OK;
 }
 
 wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int with_err)
@@ -62,20 +85,33 @@ wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int 
         if (ws->win[i].n > ((size_t)1 << 24)) goto fail; /* 16M nodes x 6 arrays = 1.6 GB: refuse */
         if (ws->win[i].n > ws->cap) ws->cap = ws->win[i].n;
     }
-    for (int i = 0; i < ws->nwin; i++) {
-        ws->s[i] = malloc(ws->cap * sizeof(double complex));
-        ws->W[i] = malloc(ws->cap * sizeof(double complex));
-        if (!ws->s[i] || !ws->W[i]) goto fail;
+    if (alloc_buffers(ws)) goto fail;
+    for (int i = 0; i < ws->nwin; i++)
         if (wrc_window_nodes(&ws->win[i], ws->s[i], ws->W[i])) goto fail;
-    }
-    for (int k = 0; k < 3; k++)
-        if (!(ws->g[k] = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) goto fail;
-    if (!(ws->C = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) goto fail;
-    if (!(ws->sx = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) goto fail;
     return ws;
 fail:
     wrc_history_free(ws);
     return NULL;
+}
+
+wrc_history_ws *wrc_history_clone(const wrc_history_ws *proto)
+{
+    wrc_history_ws *ws = calloc(1, sizeof *ws);
+    if (!ws) return NULL;
+    ws->nwin = proto->nwin;
+    ws->tmin = proto->tmin;
+    ws->tmax = proto->tmax;
+    ws->cap = proto->cap;
+    for (int i = 0; i < ws->nwin; i++) ws->win[i] = proto->win[i];
+    if (alloc_buffers(ws)) {
+        wrc_history_free(ws);
+        return NULL;
+    }
+    for (int i = 0; i < ws->nwin; i++) {
+        memcpy(ws->s[i], proto->s[i], ws->win[i].n * sizeof(double complex));
+        memcpy(ws->W[i], proto->W[i], ws->win[i].n * sizeof(double complex));
+    }
+    return ws;
 }
 
 void wrc_history_free(wrc_history_ws *ws)
@@ -84,8 +120,9 @@ void wrc_history_free(wrc_history_ws *ws)
     for (int i = 0; i < 2; i++) {
         free(ws->s[i]);
         free(ws->W[i]);
+        for (int o = 0; o < WRC_NOUT; o++)
+            for (int q = 0; q < 3; q++) free(ws->val[i][o].g[q]);
     }
-    for (int k = 0; k < 3; k++) free(ws->g[k]);
     free(ws->C);
     free(ws->sx);
     free(ws->tmp);
@@ -94,6 +131,8 @@ void wrc_history_free(wrc_history_ws *ws)
 
 size_t wrc_history_nodes(const wrc_history_ws *ws) { return ws->win[0].n; }
 double wrc_history_tmin(const wrc_history_ws *ws) { return ws->tmin; }
+double wrc_history_tmax(const wrc_history_ws *ws) { return ws->tmax; }
+int wrc_history_with_err(const wrc_history_ws *ws) { return ws->nwin > 1; }
 
 /* Group coefficient for kind k: sum over the terms of the group. */
 typedef struct {
@@ -135,28 +174,30 @@ static double talbot_group(const wrc_system *sys, int out, const group *g, doubl
     return acc;
 }
 
-/* One evaluation of the contour part with window i into x (added). */
-static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int out,
-                        const group *gr, size_t ng, const double *t, size_t nt, double *x)
+/* The node values of system sys and output out on window i: computed, or
+ * kept from the last parameter set with the same system (a sweep over speeds
+ * and irregularities evaluates F(s) once per node, not once per set).
+ *
+ * Left-half-plane poles of the continued transfer function (the contact
+ * resonance) and their residues N(p)/Dt'(p): their pole parts are taken out
+ * of the integrand on the contour and added back exactly as
+ * 2 Re(r e^{p t}) = Im(2i r e^{p t}): as extra "nodes" s = p of the same
+ * exponential sum, so the result does not depend on where the contour's ray
+ * passes the pole, however close, and costs no extra exponentials. */
+static int node_values_for(wrc_history_ws *ws, int i, const wrc_system *sys, int out,
+                           const node_values **res_out)
 {
-    const wrc_window *w = &ws->win[i];
-    const double complex *W = ws->W[i];
-    double complex *s = ws->sx;
-    size_t n = w->n;
-    memcpy(s, ws->s[i], n * sizeof(double complex));
-    /* which kinds of base function the groups use */
-    int used[3] = {0, 0, 0};
-    for (size_t g = 0; g < ng; g++) {
-        used[0] |= gr[g].d != 0.0;
-        used[1] |= gr[g].c != 0.0;
-        used[2] |= gr[g].b != 0.0;
+    node_values *nv = &ws->val[i][out];
+    if (nv->valid && memcmp(&nv->sys, sys, sizeof *sys) == 0) {
+        *res_out = nv;
+        return WRC_OK;
     }
-    /* Left-half-plane poles of the continued transfer function (the contact
-     * resonance) and their residues N(p)/Dt'(p).  Their pole parts are taken
-     * out of the integrand on the contour and added back exactly as
-     * 2 Re(r e^{p t}) = Im(2i r e^{p t}): as extra "nodes" s = p of the same
-     * exponential sum, so the result does not depend on where the contour's
-     * ray passes the pole, however close, and costs no extra exponentials. */
+    nv->valid = 0;
+    size_t n = ws->win[i].n;
+    const double complex *s = ws->s[i], *W = ws->W[i];
+    for (int q = 0; q < 3; q++)
+        if (!nv->g[q] && !(nv->g[q] = malloc((ws->cap + MAX_POLES) * sizeof(double complex))))
+            return WRC_ENOMEM;
     double complex p[MAX_POLES], res[MAX_POLES][3];
     size_t np = 0;
     int st = wrc_left_poles(sys, p, MAX_POLES, &np);
@@ -169,22 +210,38 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
     for (size_t k = 0; k < n; k++) {
         double complex N[3], Dt;
         wrc_base_num(sys, out, s[k], N, &Dt);
+        double complex iD = 1.0 / Dt;
         for (int q = 0; q < 3; q++) {
-            if (!used[q]) {
-                ws->g[q][k] = 0.0;
-                continue;
-            }
-            double complex G = N[q] / Dt;
+            double complex G = N[q] * iD;
             for (size_t j = 0; j < np; j++)
                 G -= res[j][q] / (s[k] - p[j]) + conj(res[j][q]) / (s[k] - conj(p[j]));
-            ws->g[q][k] = W[k] * G;
+            nv->g[q][k] = W[k] * G;
         }
     }
     for (size_t j = 0; j < np; j++) {
-        s[n + j] = p[j];
-        for (int q = 0; q < 3; q++) ws->g[q][n + j] = 2.0 * I * res[j][q];
+        nv->p[j] = p[j];
+        for (int q = 0; q < 3; q++) nv->g[q][n + j] = 2.0 * I * res[j][q];
     }
+    nv->np = np;
+    nv->sys = *sys;
+    nv->valid = 1;
+    *res_out = nv;
+    return WRC_OK;
+}
+
+/* One evaluation of the contour part with window i into x (added). */
+static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int out,
+                        const group *gr, size_t ng, const double *t, size_t nt, double *x)
+{
+    const node_values *nv;
+    int st = node_values_for(ws, i, sys, out, &nv);
+    if (st != WRC_OK) return st;
+    size_t n = ws->win[i].n, np = nv->np;
+    double complex *s = ws->sx;
+    memcpy(s, ws->s[i], n * sizeof(double complex));
+    for (size_t j = 0; j < np; j++) s[n + j] = nv->p[j];
     size_t nn = n + np;
+    double complex *const *g = nv->g;
 
     /* walk through t (sorted) with the active prefix of groups */
     size_t j = 0, m = 0; /* m: number of contour-active groups */
@@ -195,12 +252,15 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
         size_t m_new = m;
         while (m_new < ng && gr[m_new].tau + ws->tmin <= t[j]) m_new++;
         for (; m < m_new; m++) {
-            const group *g = &gr[m];
+            const group *gq = &gr[m];
             for (size_t k = 0; k < nn; k++) {
-                double complex Gk = g->d * ws->g[0][k] + g->c * ws->g[1][k] + g->b * ws->g[2][k];
-                ws->C[k] = (m == 0 ? 0.0 : ws->C[k] * cexp(s[k] * (g->tau - tau_ref))) + Gk;
+                double complex Gk = 0.0; /* only the kinds the group uses */
+                if (gq->d != 0.0) Gk += gq->d * g[0][k];
+                if (gq->c != 0.0) Gk += gq->c * g[1][k];
+                if (gq->b != 0.0) Gk += gq->b * g[2][k];
+                ws->C[k] = (m == 0 ? 0.0 : ws->C[k] * cexp(s[k] * (gq->tau - tau_ref))) + Gk;
             }
-            tau_ref = g->tau;
+            tau_ref = gq->tau;
         }
         /* run of points with the same active set */
         size_t j1 = j;
@@ -268,6 +328,8 @@ int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitat
             }
         }
     }
+    for (size_t j = 0; j < nt && !st; j++)
+        if (!isfinite(x[j])) st = WRC_ERANGE;
 done:
     if (gr != stackg) free(gr);
     return st;

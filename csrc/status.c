@@ -12,6 +12,7 @@ const char *wrc_strerror(int status)
     case WRC_ESIZE: return "size computation overflows";
     case WRC_EINTR: return "interrupted";
     case WRC_ECALLBACK: return "transform callback failed";
+    case WRC_ERANGE: return "the result is not finite (inputs beyond the range of doubles)";
     default: return "unknown error";
     }
 }

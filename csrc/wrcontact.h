@@ -41,7 +41,8 @@ enum {
     WRC_ENOCONV = 4,   /* an iteration (root, pole) did not converge       */
     WRC_ESIZE = 5,     /* a size computation would overflow                */
     WRC_EINTR = 6,     /* interrupted by the host (Ctrl-C)                 */
-    WRC_ECALLBACK = 7  /* a user callback reported failure                 */
+    WRC_ECALLBACK = 7, /* a user callback reported failure                 */
+    WRC_ERANGE = 8     /* the result is not finite (inputs beyond double range) */
 };
 const char *wrc_strerror(int status);
 
@@ -313,14 +314,24 @@ int wrc_bromwich_qawf(wrc_lfunc F, void *ctx, double sigma, double t, double eps
  * (not concurrently).  Returns NULL on bad arguments or out of memory. */
 typedef struct wrc_history_ws wrc_history_ws;
 wrc_history_ws *wrc_history_alloc(double tmax, double omega_max, int level, int with_err);
+/* A new workspace with the node sets of proto (copied, not recomputed):
+ * for threads, and for callers that keep one prototype per window.  proto
+ * is only read, so any number of threads may clone it at once. */
+wrc_history_ws *wrc_history_clone(const wrc_history_ws *proto);
 void wrc_history_free(wrc_history_ws *ws);
 size_t wrc_history_nodes(const wrc_history_ws *ws); /* F(s) evaluations per history */
 double wrc_history_tmin(const wrc_history_ws *ws);  /* window start [s] */
+double wrc_history_tmax(const wrc_history_ws *ws);  /* window end [s] */
+int wrc_history_with_err(const wrc_history_ws *ws); /* 1 when it holds the second node set */
 
 /* x[j] = X(t[j]) for output `out` (WRC_OUT_*), t sorted ascending, finite and
  * <= tmax [s] (t < 0 gives 0: causality).  The excitation terms must be
  * sorted by delay.  err (may be NULL): per-point error estimate, the
- * difference from the second node set (needs with_err). */
+ * difference from the second node set (needs with_err).  The workspace keeps
+ * the transform's values at the nodes for the last system per output, so
+ * consecutive parameter sets with the same track and wheel (a sweep over
+ * speeds and irregularities) evaluate F(s) once.  WRC_ERANGE when a result
+ * is not finite (e.g. t or parameters beyond the range of doubles). */
 int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitation *ex,
                     double v0, int out, const double *t, size_t nt, double *x, double *err);
 

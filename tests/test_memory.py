@@ -58,6 +58,7 @@ def _swallow(fn, exc):
 
 t11 = np.linspace(0, 0.01, 11)
 s4 = np.array([1 + 1j, 10 + 100j, -5 + 2000j, 3j])
+PLAN = _core.history_plan(0.01, 940.0, 2, 0)
 CASES = {
     # cheap calls: the full 1e5
     "ufunc wrapper": (lambda: wr.step_z(t11, 22.2, 1e-3, 0.46), N),
@@ -68,16 +69,17 @@ CASES = {
     "error path: validation": (_swallow(lambda: wr.step_tB(22.2, -1.0, 0.46), ValueError), N),
     "error path: broadcast": (_swallow(lambda: wr.step_v0(np.ones(2), np.ones(3) * 1e-3, 0.46), ValueError), N),
     "error path: history_batch shapes": (_swallow(lambda: _core.history_batch(
-        t11, np.ones((2, 6)), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros(1), [0], 0.01, 940.0,
-        2, 0, 1), ValueError), N),
+        t11, np.ones((2, 6)), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros(1), [0], PLAN, 1),
+        ValueError), N),
     "error path: history_batch EDOM": (_swallow(lambda: _core.history_batch(
         t11, np.array([[4.9e6, 54.4, 48e6, 2000.0, 2.25e6, -1.0]]), np.zeros((1, 2)), np.zeros((1, 2)),
-        np.zeros((1, 2)), np.zeros(1), [0], 0.01, 940.0, 2, 0, 1), ValueError), N),
+        np.zeros((1, 2)), np.zeros(1), [0], PLAN, 1), ValueError), N),
     "error path: talbot": (_swallow(lambda: _core.talbot_nodes(np.array([0.0]), 16, 0.0, 0.0), ValueError), N),
     "error path: qawf callback": (_swallow(lambda: wr.invert(lambda s: 1 / 0, [1.0], method="qawf"),
                                            ZeroDivisionError), 20_000),
     # histories (C workspaces allocated and freed per call): fewer, each far larger
     "contact_force": (lambda: wr.contact_force(t11, outputs="F", threads=2), 10_000),
+    "history_plan (made and freed)": (lambda: _core.history_plan(0.01, 940.0, 2, 1), 10_000),
     "contact_force sweep + error": (lambda: wr.contact_force(t11, wr.Step(np.array([1e-3, 2e-3])), error=True,
                                                               tol=1.0, threads=2), 3_000),
     "invert window": (lambda: wr.invert(lambda s: 1 / (s + 1), np.array([0.5, 1.0]), sigma_max=-1.0), 3_000),

@@ -410,7 +410,8 @@ def test_core_array_functions_reject_bad_arrays():
     par = np.array([SYS])
     tau = np.zeros((1, 2))
     c = np.array([[1.0, -1.0]])
-    good = (t, par, tau, c, tau, np.zeros(1), [0], 0.01, 940.0, 2, 0, 1)
+    plan = _core.history_plan(0.01, 940.0, 2, 0)
+    good = (t, par, tau, c, tau, np.zeros(1), [0], plan, 1)
     x, err, nodes = _core.history_batch(*good)
     assert x.shape == (1, 1, 5) and err is None and nodes > 0
     bad = [
@@ -422,11 +423,18 @@ def test_core_array_functions_reject_bad_arrays():
         args[pos] = val
         with pytest.raises((ValueError, TypeError)):
             _core.history_batch(*args)
-    for pos, val in [(7, np.nan), (7, -1.0), (8, np.inf), (9, 7)]:
+    for args in [(np.nan, 940.0, 2, 0), (-1.0, 940.0, 2, 0), (0.01, np.inf, 2, 0), (0.01, 940.0, 7, 0)]:
+        with pytest.raises(ValueError, match="history_plan: tmax must be in"):
+            _core.history_plan(*args)
+    for val in [None, 0.01, "plan", np.zeros(3)]:  # not a plan capsule
         args = list(good)
-        args[pos] = val
-        with pytest.raises((ValueError, MemoryError)):
+        args[7] = val
+        with pytest.raises((ValueError, TypeError)):
             _core.history_batch(*args)
+    args = list(good)  # times beyond the plan's window
+    args[0] = np.linspace(1e-3, 0.02, 5)
+    with pytest.raises(ValueError, match="history"):
+        _core.history_batch(*args)
     # invalid system parameters are an EDOM from C, not a crash
     args = list(good)
     args[1] = np.array([[EI, RHOA, KF, M, KS, -1.0]])
@@ -455,7 +463,7 @@ def test_core_array_functions_reject_bad_arrays():
 def test_core_zero_length_arrays():
     """Zero-length inputs at the C level give empty results, not crashes."""
     x, err, nodes = _core.history_batch(np.zeros(0), np.zeros((0, 6)), np.zeros((0, 2)), np.zeros((0, 2)),
-                                        np.zeros((0, 2)), np.zeros(0), [0], 0.01, 940.0, 2, 1, 2)
+                                        np.zeros((0, 2)), np.zeros(0), [0], _core.history_plan(0.01, 940.0, 2, 1), 2)
     assert x.shape == (0, 1, 0)
     assert _core.expsum(np.zeros(0, complex), np.zeros(0, complex), np.linspace(0, 1, 4)).tolist() == [0.0] * 4
     assert _core.expsum(np.ones(2, complex), np.ones(2, complex), np.zeros(0)).shape == (0,)
@@ -495,7 +503,7 @@ HUGE_CASES = {
     "durbin N 1e7": "wr.invert(lambda s: 1/(s+1), np.array([1.0]), method='durbin', N=10**7)",
     "raw history_batch 1e9": ("wr._core.history_batch(np.broadcast_to(1e-3, (10**9,)), np.ones((1, 6)), "
                               "np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), [0, 1, 2, 3, 4], "
-                              "1e-3, 1.0, 2, 1, 1)"),
+                              "wr._core.history_plan(1e-3, 1.0, 2, 1), 1)"),
 }
 
 

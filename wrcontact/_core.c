@@ -358,7 +358,8 @@ static PyObject *status_error(int st, const char *what)
         return NULL;
     }
     if (!PyErr_Occurred()) {
-        PyObject *exc = (st == WRC_EDOM || st == WRC_ESIZE) ? PyExc_ValueError : PyExc_RuntimeError;
+        PyObject *exc = (st == WRC_EDOM || st == WRC_ESIZE || st == WRC_ERANGE) ? PyExc_ValueError
+                                                                              : PyExc_RuntimeError;
         PyErr_Format(exc, "%s: %s", what, wrc_strerror(st));
     }
     return NULL;
@@ -390,21 +391,61 @@ static PyArrayObject *as_complex(PyObject *o, const char *name)
 /* Histories                                                          */
 /* ------------------------------------------------------------------ */
 /*
- * history_batch(t, params, tau, c, d, v0, outs, tmax, omega_max, level, with_err, nthreads)
- *   t        (nt,) sorted ascending [s]
+ * history_plan(tmax, omega_max, level, with_err) -> plan (a capsule holding
+ *   the window node sets; read-only once made, so one plan serves any number
+ *   of calls and threads at once)
+ * history_batch(t, params, tau, c, d, v0, outs, plan, nthreads)
+ *   t        (nt,) sorted ascending [s], <= the plan's tmax
  *   params   (N, 6) EI, rhoA, kf, mw, ksusp, kH
  *   tau,c,d  (N, K) excitation terms, each row sorted by tau
  *   v0       (N,) [m/s]
  *   outs     sequence of output codes (WRC_OUT_*)
- * -> x (N, nouts, nt), err (N, nouts, nt) or None, nodes (int)
+ * -> x (N, nouts, nt), err (N, nouts, nt) or None (plan without the second
+ *    node set), nodes (int)
  */
+#define PLAN_NAME "wrcontact.history_plan"
+
+static void plan_free(PyObject *cap)
+{
+    wrc_history_free(PyCapsule_GetPointer(cap, PLAN_NAME));
+}
+
+static PyObject *py_history_plan(PyObject *self, PyObject *args)
+{
+    (void)self;
+    double tmax, omega_max;
+    int level, with_err;
+    if (!PyArg_ParseTuple(args, "ddii", &tmax, &omega_max, &level, &with_err)) return NULL;
+    if (!(tmax > 0.0 && isfinite(tmax)) || !(omega_max >= 0.0 && isfinite(omega_max)) || level < 1 ||
+        level > 3) {
+        PyErr_Format(PyExc_ValueError, "history_plan: tmax must be in (0, inf) s, omega_max in [0, inf) "
+                     "rad/s, level in 1..3 (got %g, %g, %d)", tmax, omega_max, level);
+        return NULL;
+    }
+    wrc_history_ws *ws;
+    Py_BEGIN_ALLOW_THREADS
+    ws = wrc_history_alloc(tmax, omega_max, level, with_err);
+    Py_END_ALLOW_THREADS
+    if (!ws) return PyErr_NoMemory();
+    PyObject *cap = PyCapsule_New(ws, PLAN_NAME, plan_free);
+    if (!cap) wrc_history_free(ws);
+    return cap;
+}
+
+static PyObject *py_history_plan_nodes(PyObject *self, PyObject *cap)
+{
+    (void)self;
+    const wrc_history_ws *plan = PyCapsule_GetPointer(cap, PLAN_NAME);
+    if (!plan) return NULL;
+    return PyLong_FromSize_t(wrc_history_nodes(plan));
+}
+
 typedef struct {
     const double *t, *par, *tau, *c, *d, *v0;
     const int *outs;
     int nouts;
     npy_intp nt, N, K;
-    double tmax, omega_max;
-    int level, with_err;
+    const wrc_history_ws *plan;
     double *x, *err;
     /* shared progress */
     volatile int stop; /* read without the lock as a hint; set under it */
@@ -452,7 +493,7 @@ static int run_block(batch_t *b, wrc_history_ws *ws)
 static void *batch_worker(void *arg)
 {
     batch_t *b = arg;
-    wrc_history_ws *ws = wrc_history_alloc(b->tmax, b->omega_max, b->level, b->with_err);
+    wrc_history_ws *ws = wrc_history_clone(b->plan);
     if (!ws) {
         batch_fail(b, WRC_ENOMEM);
         return NULL;
@@ -466,12 +507,13 @@ static void *batch_worker(void *arg)
 static PyObject *py_history_batch(PyObject *self, PyObject *args)
 {
     (void)self;
-    PyObject *ot, *op, *otau, *oc, *od, *ov0, *oouts;
-    double tmax, omega_max;
-    int level, with_err, nthreads;
-    if (!PyArg_ParseTuple(args, "OOOOOOOddiii", &ot, &op, &otau, &oc, &od, &ov0, &oouts, &tmax, &omega_max,
-                          &level, &with_err, &nthreads))
+    PyObject *ot, *op, *otau, *oc, *od, *ov0, *oouts, *oplan;
+    int nthreads;
+    if (!PyArg_ParseTuple(args, "OOOOOOOOi", &ot, &op, &otau, &oc, &od, &ov0, &oouts, &oplan, &nthreads))
         return NULL;
+    const wrc_history_ws *plan = PyCapsule_GetPointer(oplan, PLAN_NAME);
+    if (!plan) return NULL;
+    int with_err = wrc_history_with_err(plan);
     PyArrayObject *t = NULL, *par = NULL, *tau = NULL, *c = NULL, *d = NULL, *v0 = NULL, *outs = NULL;
     PyArrayObject *x = NULL, *err = NULL;
     PyObject *result = NULL;
@@ -514,7 +556,7 @@ static PyObject *py_history_batch(PyObject *self, PyObject *args)
     b.t = PyArray_DATA(t); b.par = PyArray_DATA(par); b.tau = PyArray_DATA(tau);
     b.c = PyArray_DATA(c); b.d = PyArray_DATA(d); b.v0 = PyArray_DATA(v0);
     b.outs = po; b.nouts = nouts; b.nt = nt; b.N = N; b.K = K;
-    b.tmax = tmax; b.omega_max = omega_max; b.level = level; b.with_err = with_err;
+    b.plan = plan;
     b.x = PyArray_DATA(x); b.err = err ? PyArray_DATA(err) : NULL;
     pthread_mutex_init(&b.lock, NULL);
     if (nthreads < 1) nthreads = 1;
@@ -523,7 +565,7 @@ static PyObject *py_history_batch(PyObject *self, PyObject *args)
     if (nthreads < 1) nthreads = 1;
     pthread_t th[64];
     int started = 0, interrupted = 0;
-    wrc_history_ws *ws = wrc_history_alloc(b.tmax, b.omega_max, b.level, b.with_err);
+    wrc_history_ws *ws = wrc_history_clone(plan);
     if (!ws) {
         pthread_mutex_destroy(&b.lock);
         PyErr_NoMemory();
@@ -848,7 +890,12 @@ static PyObject *py_poles(PyObject *self, PyObject *args)
 }
 
 static PyMethodDef methods[] = {
-    {"history_batch", py_history_batch, METH_VARARGS, "Time histories for N parameter sets (C, threads)."},
+    {"history_plan", py_history_plan, METH_VARARGS,
+     "history_plan(tmax, omega_max, level, with_err): the window node sets for history_batch (a capsule)."},
+    {"history_plan_nodes", py_history_plan_nodes, METH_O, "Contour nodes (F(s) evaluations) of a plan."},
+    {"history_batch", py_history_batch, METH_VARARGS,
+     "history_batch(t, params, tau, c, d, v0, outs, plan, nthreads): time histories for N parameter sets "
+     "(C, threads)."},
     {"talbot_nodes", py_talbot_nodes, METH_VARARGS, "Talbot nodes and weights per time."},
     {"window_nodes", py_window_nodes, METH_VARARGS, "Window-contour nodes and weights."},
     {"expsum", py_expsum, METH_VARARGS, "f_j = sum_k Im(A_k exp(s_k t_j))."},

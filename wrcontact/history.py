@@ -69,6 +69,27 @@ _NCPU = max(1, min(os.cpu_count() or 1, 64))
 _DEFAULTS = []
 
 
+_PLANS = {}
+_PLAN_CACHE_SIZE = 16
+_PLAN_CACHE_NODES = 1 << 16
+
+
+def _plan(tmax, omega_max, level, error):
+    """The window node sets for (tmax, omega_max, level, error), made once and kept: laying out the
+    Gauss-Legendre nodes costs about 20 us, a tenth of a 2000-point history.  Plans are read-only
+    in C (every call and thread copies the nodes into its own workspace), so sharing them between
+    threads is safe; the 16 most recent small plans (up to 65536 nodes) are kept."""
+    key = (tmax, omega_max, level, error)
+    plan = _PLANS.get(key)
+    if plan is None:
+        plan = _core.history_plan(tmax, omega_max, level, int(error))
+        if _core.history_plan_nodes(plan) <= _PLAN_CACHE_NODES:
+            if len(_PLANS) >= _PLAN_CACHE_SIZE:
+                _PLANS.pop(next(iter(_PLANS)), None)
+            _PLANS[key] = plan
+    return plan
+
+
 def _defaults():
     """Table 1's Track and Wheel, built once (they are immutable)."""
     if not _DEFAULTS:
@@ -215,11 +236,14 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         if 0.5 * tmax * omega_max > 2 ** 24:
             raise ValueError(f"tmax * omega_max = {tmax * omega_max:.3g} is too large for one window contour "
                              "(more than 16M nodes): split t into shorter windows")
-        x, err, nodes = _core.history_batch(ts, params, tau, c, d, v0, codes, tmax, omega_max, level,
-                                            int(bool(error)), threads)
-        if not np.all(np.isfinite(x)):
+        plan = _plan(tmax, omega_max, level, bool(error))
+        try:
+            x, err, nodes = _core.history_batch(ts, params, tau, c, d, v0, codes, plan, threads)
+        except ValueError as e:
+            if "not finite" not in str(e):
+                raise
             raise ValueError(f"the inversion is not finite for tmax = {tmax:g} s, omega_max = {omega_max:g} rad/s "
-                             "(times outside the representable range): rescale t")
+                             "(times outside the representable range): rescale t") from None
     if presorted:
         inv = slice(None)
     else:

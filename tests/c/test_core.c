@@ -309,6 +309,27 @@ static void test_history(void)
             for (int j = 0; j < NT; j++) ok &= isfinite(x[j]) && (!with_err || isfinite(e[j]));
             CHECK(ok);
         }
+        /* a clone gives bit-identical results; the kept node values of one
+         * system are not reused for another (and come back for the first) */
+        wrc_history_ws *cl = wrc_history_clone(ws);
+        CHECK(cl != NULL);
+        if (cl) {
+            double y[NT], z[NT];
+            wrc_system other = sys;
+            other.wheel.kH *= 1.5;
+            CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, t, NT, x, NULL) == WRC_OK);
+            CHECK(wrc_history_run(cl, &other, &ex, v0, WRC_OUT_F, t, NT, z, NULL) == WRC_OK);
+            CHECK(wrc_history_run(cl, &sys, &ex, v0, WRC_OUT_F, t, NT, y, NULL) == WRC_OK);
+            int same = 1, differ = 0;
+            for (int j = 0; j < NT; j++) {
+                same &= (x[j] == y[j]);
+                differ |= (z[j] != x[j]);
+            }
+            CHECK(same && differ);
+            CHECK(wrc_history_nodes(cl) == wrc_history_nodes(ws));
+            CHECK(wrc_history_with_err(cl) == with_err && wrc_history_tmax(cl) == 0.05);
+            wrc_history_free(cl);
+        }
         /* err requested from a workspace without the coarse set: zeros, no crash */
         CHECK(wrc_history_run(ws, &sys, &ex, v0, WRC_OUT_F, t, NT, x, e) == WRC_OK);
         /* zero-length time array */
