@@ -52,7 +52,7 @@ def _split(cflags, libs):
 
 
 inc, libdirs, libs = gsl_flags()
-compile_args = ["-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=fast", "-Wall", "-Wextra", "-Wno-unused-parameter"]
+compile_args = ["-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=fast", "-fcx-fortran-rules", "-Wall", "-Wextra", "-Wno-unused-parameter"]
 link_args = ["-pthread"]
 if os.environ.get("WRC_SANITIZE"):
     compile_args += ["-O1", "-g", "-fsanitize=address,undefined", "-fno-omit-frame-pointer"]

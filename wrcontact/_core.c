@@ -680,6 +680,31 @@ static PyObject *py_window_nodes(PyObject *self, PyObject *args)
 }
 
 /* expsum(s (n,), A (n,), t (nt,)) -> f (nt,) = sum_k Im(A_k exp(s_k t_j)) */
+/* time_scan(t) -> (code, index, tmax) for a float64 array of times, in one
+ * pass: code 0 all finite, >= 0 and ascending; 1 finite and >= 0 but not
+ * sorted; 2 t[index] not finite; 3 t[index] < 0.  tmax = max t (codes 0, 1). */
+static PyObject *py_time_scan(PyObject *self, PyObject *arg)
+{
+    (void)self;
+    PyArrayObject *t = as_double(arg, 0, NPY_MAXDIMS, "t");
+    if (!t) return NULL;
+    const double *x = PyArray_DATA(t);
+    npy_intp n = PyArray_SIZE(t), bad = -1;
+    int code = 0;
+    double tmax = -INFINITY;
+    Py_BEGIN_ALLOW_THREADS
+    for (npy_intp j = 0; j < n; j++) {
+        double v = x[j];
+        if (!isfinite(v)) { code = 2; bad = j; break; }
+        if (v < 0.0) { code = 3; bad = j; break; }
+        if (j > 0 && v < x[j - 1]) code = 1;
+        if (v > tmax) tmax = v;
+    }
+    Py_END_ALLOW_THREADS
+    Py_DECREF(t);
+    return Py_BuildValue("ind", code, (Py_ssize_t)bad, tmax);
+}
+
 static PyObject *py_expsum(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -892,6 +917,7 @@ static PyObject *py_poles(PyObject *self, PyObject *args)
 static PyMethodDef methods[] = {
     {"history_plan", py_history_plan, METH_VARARGS,
      "history_plan(tmax, omega_max, level, with_err): the window node sets for history_batch (a capsule)."},
+    {"time_scan", py_time_scan, METH_O, "time_scan(t) -> (code, index, tmax): one pass over float64 times."},
     {"history_plan_nodes", py_history_plan_nodes, METH_O, "Contour nodes (F(s) evaluations) of a plan."},
     {"history_batch", py_history_batch, METH_VARARGS,
      "history_batch(t, params, tau, c, d, v0, outs, plan, nthreads): time histories for N parameter sets "

@@ -52,6 +52,8 @@ def _scalar(x):
     t = type(x)
     if t is float or t is int or t is np.float64:
         return float(x)
+    if t is np.ndarray and x.ndim == 0 and x.dtype == np.float64:
+        return float(x)
     return None
 
 
@@ -113,6 +115,10 @@ def nonnegative(name, x, unit=""):
 
 def in_range(name, x, lo, hi, lo_open=True, hi_open=True, unit="", what=None):
     """Check lo < x < hi (or <= per the flags); ``lo``/``hi`` may be arrays."""
+    v, vl, vh = _scalar(x), _scalar(lo), _scalar(hi)
+    if v is not None and vl is not None and vh is not None and math.isfinite(v):  # scalar fast path
+        if (v > vl if lo_open else v >= vl) and (v < vh if hi_open else v <= vh):
+            return np.float64(v)
     a = real(name, x)
     if np.ndim(lo) == 0 and np.ndim(hi) == 0:
         a_full, a = a, _compact(a)

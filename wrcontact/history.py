@@ -90,6 +90,20 @@ def _plan(tmax, omega_max, level, error):
     return plan
 
 
+_SCALARS = (float, int, np.float64)
+
+
+def _times(t):
+    """t validated as times (V.times), whether it is sorted, and its maximum [s]; contiguous float64
+    arrays in one C pass (broadcast views go the NumPy way, which checks their distinct elements)."""
+    if type(t) is np.ndarray and t.dtype == np.float64 and t.size and t.flags.c_contiguous:
+        code, idx, tmax = _core.time_scan(t)
+        if code < 2:
+            return t, code == 0, tmax
+        V.times("t", t)  # raises, with the message of every other function
+    return V.times("t", t), None, None  # order and maximum after the size checks
+
+
 def _defaults():
     """Table 1's Track and Wheel, built once (they are immutable)."""
     if not _DEFAULTS:
@@ -165,7 +179,7 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     threads = _default_threads() if threads is None else V.integer("threads", threads, 1, 64)
     V.positive("tol", tol)
 
-    t = V.times("t", t)
+    t, presorted, tmax = _times(t)
     v = V.positive("speed", speed, "m/s")
     R = np.asarray(wheel.R, float)
     irregularity.check(R)
@@ -173,7 +187,7 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     # shapes and sizes first, before anything of size N or nt is built
     sweep_vals = [v, R, track.EI, track.rhoA, track.kf, wheel.mass, wheel.ksusp, wheel.kH]
     sweep_vals += [getattr(irregularity, k) for k in ("u0", "gamma", "u1", "v0_value") if hasattr(irregularity, k)]
-    scalar_case = all(np.ndim(x) == 0 for x in sweep_vals)
+    scalar_case = all(type(x) in _SCALARS or np.ndim(x) == 0 for x in sweep_vals)
     if scalar_case:
         pshape = ()
     else:
@@ -221,11 +235,15 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         d = np.take_along_axis(d, order, 1)
 
     tf = t.ravel()
-    presorted = tf.size < 2 or bool(np.all(tf[1:] >= tf[:-1]))
+    if presorted is None:
+        presorted = tf.size < 2 or bool(np.all(tf[1:] >= tf[:-1]))
+        tmax = float(np.max(tf))
     tord = None if presorted else np.argsort(tf, kind="stable")
     ts = np.ascontiguousarray(tf if presorted else tf[tord])
-    tmax = float(ts[-1])
-    omega_max = float(np.max(np.sqrt(params[:, 2] / params[:, 1])))
+    if N == 1:
+        omega_max = math.sqrt(params[0, 2] / params[0, 1])
+    else:
+        omega_max = float(np.max(np.sqrt(params[:, 2] / params[:, 1])))
     codes = [OUTPUTS[o] for o in outputs]
     if tmax <= 0.0:
         x = np.zeros((N, len(codes), nt))
