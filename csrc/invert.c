@@ -281,6 +281,7 @@ enum { CLS_SKIP = -1, CLS_FINE = 0, CLS_COARSE = 1, CLS_FAST = 2 };
 /* Steps j = 0, 1, ... of the grid t0 + j h (at most nt) at which Re(s) t + log|A| >= lfloor. */
 static double node_life(double sr, double la, double t0, double h, size_t nt, double lfloor)
 {
+    if (isnan(la) || isnan(sr)) return (double)nt; /* NaN weights or nodes propagate */
     if (!(sr < 0.0)) return (la >= lfloor || sr > 0.0) ? (double)nt : 0.0;
     double jl = floor(((lfloor - la) / sr - t0) / h) + 1.0;
     return (jl < 0.0) ? 0.0 : (jl < (double)nt ? jl : (double)nt);
@@ -313,7 +314,9 @@ static void uniform_sum(const double complex *s, const double complex *A, const 
         size_t m = 0;
         for (; pos < nsel && m < WRC_CHUNK; pos++, m++) {
             size_t k = nd[pos].k;
-            double complex r = cexp(s[k] * h), R = cexp(s[k] * (h * WRC_RESEED)), q = cexp(s[k] * t0);
+            double complex r = cexp(s[k] * h), q = cexp(s[k] * t0);
+            /* the reseed factor only when there is a second block */
+            double complex R = (nt > WRC_RESEED) ? cexp(s[k] * (h * WRC_RESEED)) : 1.0;
             rr[m] = creal(r); ri[m] = cimag(r);
             ar[m] = creal(A[k]); ai[m] = cimag(A[k]);
             Rr[m] = creal(R); Ri[m] = cimag(R); qr[m] = creal(q); qi[m] = cimag(q);
@@ -460,9 +463,14 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
     /* the largest term at the first time sets the drop level for the run */
     double lmax = -INFINITY;
     for (size_t k = 0; k < n; k++) {
-        double a = cabs(A[k]), sr = creal(s[k]), si = cimag(s[k]);
+        double xr = creal(A[k]), xi = cimag(A[k]), sr = creal(s[k]), si = cimag(s[k]);
+        double a2 = xr * xr + xi * xi;
         nd[k].k = k;
-        nd[k].la = (a > 0.0) ? log(a) : -INFINITY;
+        /* log|A| from |A|^2 unless that under- or overflows */
+        nd[k].la = (a2 > 1e-290 && a2 < 1e290) ? 0.5 * log(a2) : (a2 > 0.0 || xr != 0.0 || xi != 0.0)
+                                                                        ? log(cabs(A[k]))
+                                                                        : -INFINITY;
+        double a = (nd[k].la > -INFINITY) ? 1.0 : 0.0;
         nd[k].as = sqrt(sr * sr + si * si);
         if (a > 0.0) lmax = fmax(lmax, nd[k].la + sr * t[0]);
     }
@@ -521,8 +529,11 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
             nd[nc + nf++] = x;
         }
     }
-    qsort(nd, nc, sizeof *nd, by_life);
-    qsort(nd + nc, nf, sizeof *nd, by_life);
+    /* the order matters only beyond the first check of the live set */
+    if (nt > WRC_SUB) {
+        qsort(nd, nc, sizeof *nd, by_life);
+        qsort(nd + nc, nf, sizeof *nd, by_life);
+    }
     if (nc > 0 && coarse_sum(s, A, nd, nc, life, t[0], h, nt, qbest, lfloor, f) != 0) {
         /* no memory for the coarse grid: those nodes on the fine grid too */
         nf += nc;

@@ -449,3 +449,23 @@ def test_raw_ufuncs_return_nan_not_abort():
     assert np.isnan(_core.trapped_mode(-1.0, RHOA, KF, M, KS, KH))
     p, n = _core.left_pole(EI, RHOA, KF, M, KS, -5.0)
     assert np.isnan(p) and n == -1
+
+
+def test_q14_matches_principal_roots_to_rounding():
+    """csrc/track.c takes its square roots by the half-angle formulas (sqrt_c, faster than glibc's
+    csqrt); the continued q^(1/4) = (s - i wc)^(1/4) (s + i wc)^(1/4) / sqrt(a) must agree with NumPy's
+    principal roots to a few ulps everywhere: all four quadrants, on and next to the cuts
+    (Im s = +-wc, Re s < 0), at the branch points, near 0 and at large |s| (where sqrt_c falls
+    back to csqrt)."""
+    tr = wr.Track()
+    EI, rhoA, kf = float(tr.EI), float(tr.rhoA), float(tr.kf)
+    wc = np.sqrt(kf / rhoA)
+    a = np.sqrt(EI / rhoA)
+    rng = np.random.default_rng(11)
+    mag = 10.0 ** rng.uniform(-3, 8, 4000)
+    s = mag * np.exp(1j * rng.uniform(-np.pi, np.pi, mag.size))
+    s = np.concatenate([s, [0.0, 1j * wc, -1j * wc, -1.0 + 1j * wc, -1.0 - 1j * wc, -5.0 + 1j * (wc + 1e-9),
+                            -5.0 + 1j * (wc - 1e-9), 1e-200 + 0j, 1e160 + 1e160j, -1e200 + 0j]])
+    got = _core.q14(s, EI, rhoA, kf)
+    ref = np.sqrt(np.sqrt(s - 1j * wc)) * np.sqrt(np.sqrt(s + 1j * wc)) / np.sqrt(a)
+    assert np.all(np.abs(got - ref) <= 8 * np.finfo(float).eps * np.abs(ref) + 1e-300)
