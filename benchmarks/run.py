@@ -69,6 +69,24 @@ def timeit(fn, reps, warmup=3):
     return float(np.median(wall)), float(np.min(wall)), float(np.median(cpu))
 
 
+def interleaved(fns, reps, rounds=10, warmup=5):
+    """Median wall time [s] of each function in fns (a dict), measured in `rounds` rounds of
+    reps/rounds calls each, the functions taking turns, so that a slow spell of a shared machine
+    falls on all of them rather than on whichever ran then."""
+    for fn in fns.values():
+        for _ in range(warmup):
+            fn()
+    times = {k: [] for k in fns}
+    per = max(1, reps // rounds)
+    for _ in range(rounds):
+        for k, fn in fns.items():
+            for _ in range(per):
+                t0 = time.perf_counter()
+                fn()
+                times[k].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
 def fmt_time(s):
     if not np.isfinite(s):
         return "-"
@@ -503,13 +521,19 @@ def main():
         _core.history_batch = real_hb
     hb_args = captured["args"]
     reps_p = 200 if quick else 1000
-    t_hb = timeit(lambda: real_hb(*hb_args), reps_p, 20)
-    t_base = timeit(lambda: _core.base(s_nodes, 0, 1, *sysp), reps_p, 20)
     A_nodes = W_nodes * _core.base(s_nodes, 0, 1, *sysp)
-    t_exp = timeit(lambda: _core.expsum(s_nodes, A_nodes, T), reps_p, 20)
-    t_pole = timeit(lambda: _core.left_pole(*sysp), reps_p, 20)
-    t_total = t_wr[0]
-    c_known = t_base[0] + t_exp[0] + t_nodes[0] + t_pole[0]
+    t_short = T[(T >= T.max() / 2000) & (T < groups[1][0] + T.max() / 2000)]   # before the second group
+    parts = interleaved({
+        "total": lambda: wr.contact_force(T, step, threads=1, **kw),
+        "hb": lambda: real_hb(*hb_args),
+        "base": lambda: _core.base(s_nodes, 0, 1, *sysp),
+        "exp": lambda: _core.expsum(s_nodes, A_nodes, T),
+        "exp_short": lambda: _core.expsum(s_nodes, A_nodes, t_short),
+        "pole": lambda: _core.left_pole(*sysp),
+        "plan": lambda: _core.history_plan(T.max(), float(np.sqrt(sysp[2] / sysp[1])), 2, 0),
+    }, reps_p)
+    t_total = parts["total"]
+    c_known = parts["base"] + parts["exp"] + parts["exp_short"] + parts["pole"]
     prof = cProfile.Profile()
     prof.enable()
     for _ in range(200):
@@ -521,7 +545,8 @@ def main():
     top = sorted(((v[2], f"{os.path.basename(k_[0])}:{k_[1]}({k_[2]})", v[1]) for k_, v in st.stats.items()
                   if "history_batch" not in k_[2]), reverse=True)[:6]
 
-    emit("## Profile of one history (wrcontact, threads=1, medians)")
+    emit("## Profile of one history (wrcontact, threads=1, medians; the parts measured in turn, "
+         "interleaved, so that a slow spell of the machine hits them alike)")
     emit()
     emit("| part | time | share of contact_force |")
     emit("|---|---|---|")
@@ -530,13 +555,19 @@ def main():
         emit(f"| {name} | {fmt_time(tm)} | {100 * tm / t_total:.0f} % |")
 
     prow("contact_force total", t_total)
-    prow("  C: _core.history_batch (everything below except Python)", t_hb[0])
-    prow(f"    F(s) evaluation: _core.base(s, F, ramp) on the {s_nodes.size} nodes", t_base[0])
-    prow(f"    summation: _core.expsum({s_nodes.size} nodes, 2000 t)", t_exp[0])
-    prow("    node layout: _core.window_nodes (Gauss-Legendre by Newton, every call)", t_nodes[0])
-    prow("    contact resonance: _core.left_pole", t_pole[0])
-    prow("    rest of the C part (pole parts 2 Re(r e^{pt}) at 2000 t x 2 delays, Talbot point, group weights)", t_hb[0] - c_known)
-    prow("  Python overhead (total - history_batch)", t_total - t_hb[0])
+    prow("  C: _core.history_batch (everything below except Python)", parts["hb"])
+    prow(f"    F(s) at the nodes: _core.base(s, F, ramp) on the {s_nodes.size} nodes (the history takes all "
+         f"three kinds from one evaluation, and keeps them while a sweep's track and wheel stay the same)",
+         parts["base"])
+    prow(f"    summation, main run: _core.expsum({s_nodes.size} nodes, 2000 t)", parts["exp"])
+    prow(f"    summation, short run before the second delay: _core.expsum({s_nodes.size} nodes, "
+         f"{t_short.size} t)", parts["exp_short"])
+    prow("    contact resonance: _core.left_pole", parts["pole"])
+    prow("    rest of the C part (pole parts out of the node values, group weights, Talbot point, checks)",
+         parts["hb"] - c_known)
+    prow("  Python overhead (total - history_batch)", t_total - parts["hb"])
+    prow("  not per call: the node layout (_core.history_plan, Gauss-Legendre by Newton), made once per "
+         "window and kept", parts["plan"])
     emit()
     emit(f"cProfile of 200 calls: history_batch {100 * hb_prof / tot_prof:.0f} % of the profiled time "
          f"(the profiler inflates the Python part); the largest Python items (tottime, calls):")
