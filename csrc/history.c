@@ -42,8 +42,9 @@ struct wrc_history_ws {
     double complex *sx;   /* nodes of the window in use, then the poles (scratch) */
     node_values val[2][WRC_NOUT];
     double complex *C;    /* combined weights */
-    double *tmp;          /* nt-sized scratch grows on demand */
-    size_t ntmp;
+    double complex *sr, *Ca; /* Re s_k and i 1e-15 |C_k|: the rounding bound as an exponential sum */
+    double *tmp, *rnd;    /* nt-sized scratch, grown on demand */
+    size_t ntmp, nrnd;
 };
 /* Initial values x(0+) of L^-1[base(out, kind)] (initial-value theorem). */
 static double initial_value(const wrc_system *sys, int out, int kind)
@@ -62,6 +63,10 @@ static int alloc_buffers(wrc_history_ws *ws)
     }
     if (!(ws->C = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) return WRC_ENOMEM;
     if (!(ws->sx = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) return WRC_ENOMEM;
+    if (ws->nwin > 1) {
+        if (!(ws->sr = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) return WRC_ENOMEM;
+        if (!(ws->Ca = malloc((ws->cap + MAX_POLES) * sizeof(double complex)))) return WRC_ENOMEM;
+    }
     return WRC_OK;
 }
 
@@ -125,7 +130,10 @@ void wrc_history_free(wrc_history_ws *ws)
     }
     free(ws->C);
     free(ws->sx);
+    free(ws->sr);
+    free(ws->Ca);
     free(ws->tmp);
+    free(ws->rnd);
     free(ws);
 }
 
@@ -210,11 +218,14 @@ static int node_values_for(wrc_history_ws *ws, int i, const wrc_system *sys, int
     for (size_t k = 0; k < n; k++) {
         double complex N[3], Dt;
         wrc_base_num(sys, out, s[k], N, &Dt);
-        double complex iD = 1.0 / Dt;
+        double complex iD = 1.0 / Dt, ip[MAX_POLES], ipc[MAX_POLES];
+        for (size_t j = 0; j < np; j++) {
+            ip[j] = 1.0 / (s[k] - p[j]);
+            ipc[j] = 1.0 / (s[k] - conj(p[j]));
+        }
         for (int q = 0; q < 3; q++) {
             double complex G = N[q] * iD;
-            for (size_t j = 0; j < np; j++)
-                G -= res[j][q] / (s[k] - p[j]) + conj(res[j][q]) / (s[k] - conj(p[j]));
+            for (size_t j = 0; j < np; j++) G -= res[j][q] * ip[j] + conj(res[j][q]) * ipc[j];
             nv->g[q][k] = W[k] * G;
         }
     }
@@ -229,9 +240,13 @@ static int node_values_for(wrc_history_ws *ws, int i, const wrc_system *sys, int
     return WRC_OK;
 }
 
-/* One evaluation of the contour part with window i into x (added). */
+/* One evaluation of the contour part with window i into x (added).  With rnd
+ * (not NULL), also the rounding bound 1e-15 sum_k |C_k| e^{Re s_k (t - tau)}
+ * of the sum into rnd (added): the sum's terms grow like e^{sigma0 t} while the
+ * result does not, so late in the window rounding, not the contour, limits
+ * the accuracy, and both levels share it. */
 static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int out,
-                        const group *gr, size_t ng, const double *t, size_t nt, double *x)
+                        const group *gr, size_t ng, const double *t, size_t nt, double *x, double *rnd)
 {
     const node_values *nv;
     int st = node_values_for(ws, i, sys, out, &nv);
@@ -275,6 +290,13 @@ static int contour_part(wrc_history_ws *ws, int i, const wrc_system *sys, int ou
             }
             for (size_t q = 0; q < len; q++) ws->tmp[q] = t[j + q] - tau_ref;
             wrc_expsum_add(s, ws->C, nn, ws->tmp, len, x + j);
+            if (rnd && ws->sr) {
+                for (size_t k = 0; k < nn; k++) {
+                    ws->sr[k] = creal(s[k]);
+                    ws->Ca[k] = I * (1e-15 * cabs(ws->C[k]));
+                }
+                wrc_expsum_add(ws->sr, ws->Ca, nn, ws->tmp, len, rnd + j);
+            }
         }
         j = j1;
     }
@@ -303,14 +325,28 @@ int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitat
     int st = make_groups(ex, v0, gr, cap, &ng);
     if (st) goto done;
     for (size_t j = 0; j < nt; j++) x[j] = 0.0;
-    st = contour_part(ws, 0, sys, out, gr, ng, t, nt, x);
+    double *rnd = NULL;
+    if (err && ws->nwin > 1) {
+        if (nt > ws->nrnd) {
+            double *nb = realloc(ws->rnd, nt * sizeof(double));
+            if (!nb) {
+                st = WRC_ENOMEM;
+                goto done;
+            }
+            ws->rnd = nb;
+            ws->nrnd = nt;
+        }
+        rnd = ws->rnd;
+        for (size_t j = 0; j < nt; j++) rnd[j] = 0.0;
+    }
+    st = contour_part(ws, 0, sys, out, gr, ng, t, nt, x, rnd);
     if (st) goto done;
     if (err) {
         for (size_t j = 0; j < nt; j++) err[j] = 0.0;
         if (ws->nwin > 1) {
-            st = contour_part(ws, 1, sys, out, gr, ng, t, nt, err);
+            st = contour_part(ws, 1, sys, out, gr, ng, t, nt, err, NULL);
             if (st) goto done;
-            for (size_t j = 0; j < nt; j++) err[j] = fabs(err[j] - x[j]);
+            for (size_t j = 0; j < nt; j++) err[j] = fmax(fabs(err[j] - x[j]), rnd[j]);
         }
     }
     /* groups just switched on: Talbot, or the initial value at t = tau */

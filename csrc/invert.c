@@ -379,8 +379,11 @@ static int coarse_sum(const double complex *s, const double complex *A, node_inf
 {
     size_t ext = WRC_LAG / 2, ncg = (nt - 1) / q + 1 + 2 * ext + 1, ncell = (nt - 1) / q + 1;
     double tc0 = t0 - (double)(ext * q) * h, hc = (double)q * h;
-    double *g = calloc(ncg + ncell, sizeof(double));
+    /* scratch on the stack for the usual grids (no allocation per parameter set in a sweep) */
+    double gbuf[2048];
+    double *g = (ncg + ncell <= 2048) ? gbuf : malloc((ncg + ncell) * sizeof(double));
     if (!g) return -1;
+    for (size_t c = 0; c < ncg; c++) g[c] = 0.0;
     double *acc = g + ncg;
     for (size_t i = 0; i < nc; i++) life[i] = node_life(creal(s[nd[i].k]), nd[i].la, tc0, hc, ncg, lfloor);
     uniform_sum(s, A, nd, life, nc, tc0, hc, ncg, g);
@@ -402,7 +405,7 @@ static int coarse_sum(const double complex *s, const double complex *A, node_inf
     for (size_t c = 0; c < ncell; c++) f[c * q] += g[c + ext];
     for (size_t r = 1; r < q && r < nt; r++)
         lagrange_pass((nt - 1 - r) / q + 1, wl[r], g + ext - (WRC_LAG / 2 - 1), acc, f + r, q);
-    free(g);
+    if (g != gbuf) free(g);
     return 0;
 }
 

@@ -327,7 +327,9 @@ int wrc_history_with_err(const wrc_history_ws *ws); /* 1 when it holds the secon
 /* x[j] = X(t[j]) for output `out` (WRC_OUT_*), t sorted ascending, finite and
  * <= tmax [s] (t < 0 gives 0: causality).  The excitation terms must be
  * sorted by delay.  err (may be NULL): per-point error estimate, the
- * difference from the second node set (needs with_err).  The workspace keeps
+ * difference from the second node set or the rounding bound 1e-15 sum_k
+ * |C_k e^{s_k t}| of the exponential sum, whichever is larger (needs
+ * with_err; zeros without).  The workspace keeps
  * the transform's values at the nodes for the last system per output, so
  * consecutive parameter sets with the same track and wheel (a sweep over
  * speeds and irregularities) evaluate F(s) once.  WRC_ERANGE when a result

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import wrcontact as wr
+from wrcontact import _core
 from reference import fem_newmark
 
 REF = json.loads((pathlib.Path(__file__).parent / "reference" / "mp_values.json").read_text())
@@ -152,6 +153,47 @@ def test_broadcasting_matches_single_calls():
     assert h2.F.shape == (3, 4, 3, 201)
     one = wr.contact_force(t, wr.Step(1e-3), speed=10.0, track=wr.Track(kf=100e6), outputs=("F",))
     np.testing.assert_allclose(h2.F[2, 1, 0], one.F, rtol=0, atol=1e-9 * np.abs(one.F).max())
+
+
+def test_sweep_node_value_cache_matches_single_calls():
+    """The history workspace keeps the node values for the last track and wheel per output.  A sweep
+    whose system changes between sets (wheel mass, suspension, Hertz stiffness, rail stiffness),
+    with every output, on one and on two threads, must equal single calls bit for bit, whatever the
+    order in which the sets meet the cached values."""
+    t = np.linspace(0, 0.05, 301)
+    speeds = np.array([12.0, 30.0])[:, None]
+    kH = np.array([1.2e9, 1.5e9, 1.2e9])           # the first value comes back after another
+    wheel = wr.Wheel(mass=np.array([1500.0, 2000.0, 1500.0]), kH_override=kH)
+    outs = ("F", "u", "u_dot", "w0", "w0_dot")
+    for threads in (1, 2):
+        h = wr.contact_force(t, wr.Step(1e-3), speed=speeds, wheel=wheel, outputs=outs, threads=threads)
+        for i in range(2):
+            for j in range(3):
+                one = wr.contact_force(t, wr.Step(1e-3), speed=float(speeds[i, 0]),
+                                       wheel=wr.Wheel(mass=float(wheel.mass[j]), kH_override=float(kH[j])),
+                                       outputs=outs, threads=1)
+                for name in outs:
+                    np.testing.assert_array_equal(getattr(h, name)[i, j], getattr(one, name), err_msg=name)
+    # the same system throughout (the cached path) against the system changing every set
+    h_same = wr.contact_force(t, wr.Step(np.array([1e-3, 2e-3])), speed=20.0, outputs=("F",), threads=1)
+    for k, u0 in enumerate((1e-3, 2e-3)):
+        np.testing.assert_array_equal(h_same.F[k], wr.contact_force(t, wr.Step(u0), speed=20.0, outputs=("F",)).F)
+
+
+def test_plans_are_kept_and_shared():
+    """The window node sets are made once per (tmax, omega_max, level, error) and reused."""
+    from wrcontact import history as H
+    t = np.linspace(0, 0.123, 50)
+    wr.contact_force(t, outputs=("F",))
+    key = [k for k in H._PLANS if k[0] == 0.123]
+    assert len(key) == 1
+    plan = H._PLANS[key[0]]
+    wr.contact_force(t, wr.Step(2e-3), speed=30.0, outputs=("F",))
+    assert H._PLANS[key[0]] is plan
+    assert _core.history_plan_nodes(plan) == wr.contact_force(t, outputs=("F",)).nodes
+    for j in range(40):  # the cache stays bounded
+        wr.contact_force(np.linspace(0, 0.01 + 1e-4 * j, 5), outputs=("F",))
+    assert len(H._PLANS) <= H._PLAN_CACHE_SIZE
 
 
 def test_time_array_shape_and_order():
