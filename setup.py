@@ -51,8 +51,29 @@ def _split(cflags, libs):
     return inc, libdirs, names
 
 
+def _cc_accepts(flag):
+    """Whether the C compiler Python builds with accepts a flag (tried on an empty file)."""
+    import sysconfig
+    import tempfile
+    cc = (os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc").split()
+    with tempfile.TemporaryDirectory() as d:
+        src = os.path.join(d, "t.c")
+        with open(src, "w") as fh:
+            fh.write("int wrc_probe;\n")
+        try:
+            r = subprocess.run(cc + ["-Werror", flag, "-c", src, "-o", os.path.join(d, "t.o")],
+                               capture_output=True)
+        except OSError:
+            return False
+        return r.returncode == 0
+
+
 inc, libdirs, libs = gsl_flags()
-compile_args = ["-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=fast", "-fcx-fortran-rules", "-Wall", "-Wextra", "-Wno-unused-parameter"]
+compile_args = ["-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=fast", "-Wall", "-Wextra", "-Wno-unused-parameter"]
+# complex * and / without the C99 Annex G NaN-recovery library calls (Smith's division inline):
+# the core's complex values are finite by construction, and this halves the cost of F(s)
+if _cc_accepts("-fcx-fortran-rules"):
+    compile_args.append("-fcx-fortran-rules")
 link_args = ["-pthread"]
 if os.environ.get("WRC_SANITIZE"):
     compile_args += ["-O1", "-g", "-fsanitize=address,undefined", "-fno-omit-frame-pointer"]
