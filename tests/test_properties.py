@@ -9,6 +9,8 @@ call per example.
 """
 import math
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings
@@ -302,13 +304,24 @@ def test_step_history_finite(v, u0, p, contact):
 @HIST
 @given(TERMS, st.floats(-20.0, 20.0).filter(lambda a: abs(a) > 1e-3), st.floats(-0.5, 0.5), SYSTEM)
 def test_history_linear_in_the_excitation(terms, scale, v0, p):
-    """Fixed timing: scaling c, d and v0 by a factor scales every output by the same factor."""
+    """Fixed timing: scaling c, d and v0 by a factor scales every output by the same factor.
+
+    Exactly so in exact arithmetic; in doubles the two histories differ by their rounding, which the
+    error estimate bounds (it is at least 1e-15 sum_k |C_k e^{s_k t}|: the terms of the contour sum
+    grow like e^{sigma0 t} = e^9 at the window's end while the result does not, so the rounding floor
+    is near 1e-12 of the peak late in the window).  The test allows the two estimates plus 1e-12 of
+    the value, and is blind to no real non-linearity (that would be O(1))."""
     track, wheel = _objs(p)
-    h1 = wr.contact_force(T, _pl(terms, 1.0, v0), track=track, wheel=wheel, outputs=("F", "u"))
-    h2 = wr.contact_force(T, _pl(terms, scale, v0), track=track, wheel=wheel, outputs=("F", "u"))
-    for a, b in ((h1.F, h2.F), (h1.u, h2.u)):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wr.AccuracyWarning)
+        h1 = wr.contact_force(T, _pl(terms, 1.0, v0), track=track, wheel=wheel, outputs=("F", "u"), error=True)
+        h2 = wr.contact_force(T, _pl(terms, scale, v0), track=track, wheel=wheel, outputs=("F", "u"),
+                              error=True)
+    for q in ("F", "u"):
+        a, b = getattr(h1, q), getattr(h2, q)
         finite(a, b)
-        np.testing.assert_allclose(b, scale * a, rtol=1e-12, atol=1e-12 * abs(scale) * np.abs(a).max())
+        bound = 1e-12 * np.abs(b) + abs(scale) * h1.error[q] + h2.error[q] + 1e-300
+        assert np.all(np.abs(b - scale * a) <= bound), (q, float(np.max(np.abs(b - scale * a) / bound)))
 
 
 @HIST
