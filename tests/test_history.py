@@ -250,3 +250,33 @@ def test_bad_inputs():
         wr.contact_force([])
     with pytest.raises(ValueError, match="u1"):
         wr.contact_force(T, wr.Kink(gamma=0.01, u1=1e-6))
+
+
+def test_progress_reports_and_stops():
+    t = np.linspace(1e-4, 0.2, 2000)
+    step = wr.Step(np.linspace(0.5e-3, 2e-3, 100))
+    speeds = np.linspace(10.0, 40.0, 40)[:, None]          # 4000 sets, about 0.3 s
+    calls = []
+    h = wr.contact_force(t, step, speed=speeds, outputs="F", threads=2, progress=lambda d, n: calls.append((d, n)))
+    assert calls[-1] == (4000, 4000)
+    done = [d for d, _ in calls]
+    assert done == sorted(done) and all(n == 4000 for _, n in calls)
+    ref = wr.contact_force(t, step, speed=speeds, outputs="F", threads=2)
+    np.testing.assert_array_equal(h.F, ref.F)
+
+    class Stop(Exception):
+        pass
+
+    def stop(d, n):
+        raise Stop(f"{d} of {n}")
+
+    with pytest.raises(Stop):
+        wr.contact_force(t, step, speed=np.linspace(10.0, 40.0, 400)[:, None], outputs="F", progress=stop)
+    with pytest.raises(TypeError, match="progress must be"):
+        wr.contact_force(t, outputs="F", progress="yes")
+
+
+def test_progress_line_on_stderr(capsys):
+    wr.contact_force(np.linspace(0, 0.01, 11), wr.Step(np.array([1e-3, 2e-3])), outputs="F", progress=True)
+    err = capsys.readouterr().err
+    assert "contact_force: 2/2 sets (100 %)" in err and err.endswith("\n")

@@ -80,6 +80,9 @@ CASES = {
     # histories (C workspaces allocated and freed per call): fewer, each far larger
     "contact_force": (lambda: wr.contact_force(t11, outputs="F", threads=2), 10_000),
     "history_plan (made and freed)": (lambda: _core.history_plan(0.01, 940.0, 2, 1), 10_000),
+    "history_batch with a progress callback": (lambda: _core.history_batch(
+        t11, np.array([[4.9e6, 54.4, 48e6, 2000.0, 2.25e6, 1.49e9]]), np.zeros((1, 2)), np.zeros((1, 2)),
+        np.zeros((1, 2)), np.zeros(1), [0], PLAN, 1, lambda d, n: None), 10_000),
     "contact_force sweep + error": (lambda: wr.contact_force(t11, wr.Step(np.array([1e-3, 2e-3])), error=True,
                                                               tol=1.0, threads=2), 3_000),
     "invert window": (lambda: wr.invert(lambda s: 1 / (s + 1), np.array([0.5, 1.0]), sigma_max=-1.0), 3_000),

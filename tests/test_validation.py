@@ -431,6 +431,8 @@ def test_core_array_functions_reject_bad_arrays():
         args[7] = val
         with pytest.raises((ValueError, TypeError)):
             _core.history_batch(*args)
+    with pytest.raises(TypeError, match="progress must be callable"):
+        _core.history_batch(*good, "not callable")
     args = list(good)  # times beyond the plan's window
     args[0] = np.linspace(1e-3, 0.02, 5)
     with pytest.raises(ValueError, match="history"):

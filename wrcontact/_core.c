@@ -23,6 +23,7 @@
 #include <pthread.h>
 #include <stdint.h>
 #include <string.h>
+#include <time.h>
 #include <gsl/gsl_errno.h>
 
 #include "wrcontact.h"
@@ -394,7 +395,7 @@ static PyArrayObject *as_complex(PyObject *o, const char *name)
  * history_plan(tmax, omega_max, level, with_err) -> plan (a capsule holding
  *   the window node sets; read-only once made, so one plan serves any number
  *   of calls and threads at once)
- * history_batch(t, params, tau, c, d, v0, outs, plan, nthreads)
+ * history_batch(t, params, tau, c, d, v0, outs, plan, nthreads, progress=None)
  *   t        (nt,) sorted ascending [s], <= the plan's tmax
  *   params   (N, 6) EI, rhoA, kf, mw, ksusp, kH
  *   tau,c,d  (N, K) excitation terms, each row sorted by tau
@@ -450,7 +451,7 @@ typedef struct {
     /* shared progress */
     volatile int stop; /* read without the lock as a hint; set under it */
     pthread_mutex_t lock;
-    npy_intp next;
+    npy_intp next, done; /* sets handed out, sets finished */
     int status;
     npy_intp nodes;
 } batch_t;
@@ -487,7 +488,26 @@ static int run_block(batch_t *b, wrc_history_ws *ws)
         }
     }
     if (st) batch_fail(b, st);
+    pthread_mutex_lock(&b->lock);
+    b->done += i1 - i0;
+    pthread_mutex_unlock(&b->lock);
     return !st;
+}
+
+static double mono_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* progress(done, total) with the GIL held; 0, or -1 with the callback's exception set. */
+static int report(PyObject *progress, npy_intp done, npy_intp total)
+{
+    PyObject *r = PyObject_CallFunction(progress, "nn", (Py_ssize_t)done, (Py_ssize_t)total);
+    if (!r) return -1;
+    Py_DECREF(r);
+    return 0;
 }
 
 static void *batch_worker(void *arg)
@@ -507,10 +527,16 @@ static void *batch_worker(void *arg)
 static PyObject *py_history_batch(PyObject *self, PyObject *args)
 {
     (void)self;
-    PyObject *ot, *op, *otau, *oc, *od, *ov0, *oouts, *oplan;
+    PyObject *ot, *op, *otau, *oc, *od, *ov0, *oouts, *oplan, *progress = Py_None;
     int nthreads;
-    if (!PyArg_ParseTuple(args, "OOOOOOOOi", &ot, &op, &otau, &oc, &od, &ov0, &oouts, &oplan, &nthreads))
+    if (!PyArg_ParseTuple(args, "OOOOOOOOi|O", &ot, &op, &otau, &oc, &od, &ov0, &oouts, &oplan, &nthreads,
+                          &progress))
         return NULL;
+    if (progress == Py_None) progress = NULL;
+    if (progress && !PyCallable_Check(progress)) {
+        PyErr_SetString(PyExc_TypeError, "history_batch: progress must be callable or None");
+        return NULL;
+    }
     const wrc_history_ws *plan = PyCapsule_GetPointer(oplan, PLAN_NAME);
     if (!plan) return NULL;
     int with_err = wrc_history_with_err(plan);
@@ -578,10 +604,22 @@ static PyObject *py_history_batch(PyObject *self, PyObject *args)
         started++;
     }
     /* the calling thread works too, a block at a time, and checks for Ctrl-C
-     * between blocks (signal handlers run only in the main thread) */
+     * between blocks (signal handlers run only in the main thread); with a
+     * progress callback it reports (sets done, sets) every 0.25 s or so */
+    double last = mono_seconds();
     while (run_block(&b, ws)) {
         Py_BLOCK_THREADS
         if (PyErr_CheckSignals()) interrupted = 1;
+        if (!interrupted && progress) {
+            double now = mono_seconds();
+            if (now - last >= 0.25) {
+                last = now;
+                pthread_mutex_lock(&b.lock);
+                npy_intp done_now = b.done;
+                pthread_mutex_unlock(&b.lock);
+                if (report(progress, done_now, N)) interrupted = 1; /* its exception stops the sweep */
+            }
+        }
         Py_UNBLOCK_THREADS
         if (interrupted) {
             batch_fail(&b, WRC_EINTR);
@@ -590,6 +628,7 @@ static PyObject *py_history_batch(PyObject *self, PyObject *args)
     }
     for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
     Py_END_ALLOW_THREADS
+    if (!interrupted && !b.status && progress && report(progress, N, N)) interrupted = 1;
     wrc_history_free(ws);
     pthread_mutex_destroy(&b.lock);
     if (interrupted) goto done;
@@ -920,8 +959,9 @@ static PyMethodDef methods[] = {
     {"time_scan", py_time_scan, METH_O, "time_scan(t) -> (code, index, tmax): one pass over float64 times."},
     {"history_plan_nodes", py_history_plan_nodes, METH_O, "Contour nodes (F(s) evaluations) of a plan."},
     {"history_batch", py_history_batch, METH_VARARGS,
-     "history_batch(t, params, tau, c, d, v0, outs, plan, nthreads): time histories for N parameter sets "
-     "(C, threads)."},
+     "history_batch(t, params, tau, c, d, v0, outs, plan, nthreads, progress=None): time histories for N "
+     "parameter sets (C, threads); progress(done, total) is called from the calling thread every 0.25 s "
+     "and at the end, and an exception from it stops the sweep."},
     {"talbot_nodes", py_talbot_nodes, METH_VARARGS, "Talbot nodes and weights per time."},
     {"window_nodes", py_window_nodes, METH_VARARGS, "Window-contour nodes and weights."},
     {"expsum", py_expsum, METH_VARARGS, "f_j = sum_k Im(A_k exp(s_k t_j))."},

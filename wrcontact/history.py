@@ -93,6 +93,38 @@ def _plan(tmax, omega_max, level, error):
 _SCALARS = (float, int, np.float64)
 
 
+class ProgressLine:
+    """A one-line progress report on a stream (stderr by default), for ``progress=True``:
+    ``contact_force: 4300/10000 sets (43 %), 1.2 s, about 1.6 s left``, rewritten in place."""
+
+    def __init__(self, stream=None, label="contact_force"):
+        import sys
+        import time
+        self.stream = sys.stderr if stream is None else stream
+        self.label = label
+        self.clock = time.perf_counter
+        self.t0 = self.clock()
+
+    def __call__(self, done, total):
+        el = self.clock() - self.t0
+        left = el * (total - done) / done if done else float("nan")
+        end = "\n" if done >= total else ""
+        tail = "" if done >= total else (f", about {left:.1f} s left" if done else "")
+        pct = 100.0 * done / total if total else 100.0
+        self.stream.write(f"\r{self.label}: {done}/{total} sets ({pct:.0f} %), {el:.1f} s{tail}   {end}")
+        self.stream.flush()
+
+
+def _progress_reporter(progress):
+    if progress is None or progress is False:
+        return None
+    if progress is True:
+        return ProgressLine()
+    if callable(progress):
+        return progress
+    raise TypeError(f"progress must be None, True or a callable progress(done, total), not {type(progress).__name__}")
+
+
 def _times(t):
     """t validated as times (V.times), whether it is sorted, and its maximum [s]; contiguous float64
     arrays in one C pass (broadcast views go the NumPy way, which checks their distinct elements)."""
@@ -117,7 +149,7 @@ def _default_threads():
 
 def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, contact="double",
                   outputs=("F", "u", "u_dot", "w0", "w0_dot"), error=False, tol=1e-9,
-                  level=2, threads=None, method="auto"):
+                  level=2, threads=None, method="auto", progress=None):
     """Contact force and wheel/rail motion after a wheel meets a rail irregularity.
 
     Parameters
@@ -146,6 +178,12 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         Threads for sweeps (default: all cores).
     method : "auto"
         The window contour with Talbot for times just after a delay.
+    progress : None, True or callable
+        Progress of a sweep: True prints a line to stderr, updated every 0.25 s, with the
+        parameter sets done, the elapsed time and an estimate of the time left; a callable is
+        called as ``progress(done, total)`` (sets) from the calling thread every 0.25 s and at the
+        end, and an exception it raises stops the sweep (and propagates).  Ctrl-C stops a sweep
+        either way.
 
     Speed, the irregularity's parameters and the track and wheel fields broadcast against
     each other; the result arrays have shape ``params_shape + t.shape``.
@@ -255,8 +293,9 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
             raise ValueError(f"tmax * omega_max = {tmax * omega_max:.3g} is too large for one window contour "
                              "(more than 16M nodes): split t into shorter windows")
         plan = _plan(tmax, omega_max, level, bool(error))
+        report = _progress_reporter(progress)
         try:
-            x, err, nodes = _core.history_batch(ts, params, tau, c, d, v0, codes, plan, threads)
+            x, err, nodes = _core.history_batch(ts, params, tau, c, d, v0, codes, plan, threads, report)
         except ValueError as e:
             if "not finite" not in str(e):
                 raise
