@@ -85,7 +85,10 @@ def _plan(tmax, omega_max, level, error):
         plan = _core.history_plan(tmax, omega_max, level, int(error))
         if _core.history_plan_nodes(plan) <= _PLAN_CACHE_NODES:
             if len(_PLANS) >= _PLAN_CACHE_SIZE:
-                _PLANS.pop(next(iter(_PLANS)), None)
+                try:  # the oldest; another thread may be changing the dict at the same time
+                    _PLANS.pop(next(iter(_PLANS)), None)
+                except (RuntimeError, StopIteration):
+                    pass
             _PLANS[key] = plan
     return plan
 
