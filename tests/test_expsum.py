@@ -61,11 +61,33 @@ def test_uniform_grid_matches_direct_sum(nt, n):
     check(s, A, t)
 
 
-def test_nonuniform_grid_matches_direct_sum():
-    rng = np.random.default_rng(7)
-    t = np.sort(rng.uniform(1e-4, 0.2, 777))
-    s, A = random_nodes(rng, 241, 1e-4, 0.2)
+NONUNIFORM = {
+    "random sorted": lambda rng: np.sort(rng.uniform(1e-4, 0.2, 777)),
+    "random unsorted": lambda rng: rng.uniform(1e-4, 0.2, 500),
+    "geomspace": lambda rng: np.geomspace(1e-4, 0.2, 2000),
+    "uniform plus one": lambda rng: np.sort(np.append(np.linspace(1e-4, 0.2, 300), 0.0137)),
+    "duplicates": lambda rng: np.repeat(np.linspace(0.0, 0.2, 100), 2)[::-1],
+    "few": lambda rng: np.array([0.2, 1e-4, 0.05]),
+    "clustered": lambda rng: np.concatenate([np.linspace(0.01, 0.0101, 100), [0.19, 0.2]]),
+}
+
+
+@pytest.mark.parametrize("name", list(NONUNIFORM))
+def test_nonuniform_grid_matches_direct_sum(name):
+    """Non-uniform times: per-node uniform grids with Lagrange interpolation, or direct."""
+    rng = np.random.default_rng(len(name))
+    t = NONUNIFORM[name](rng)
+    s, A = random_nodes(rng, 241, 2e-4, 0.2)
     check(s, A, t)
+
+
+@pytest.mark.parametrize("name", ["geomspace", "random unsorted", "uniform plus one"])
+def test_nonuniform_model_window(name):
+    from wrcontact import Track, Wheel
+    tr, wh = Track(), Wheel()
+    s, W, _ = _core.window_nodes(1e-4, 0.2, 0.0, float(np.sqrt(tr.kf / tr.rhoA)), 2, 0.0)
+    A = W * _core.base(s, 0, 1, tr.EI, tr.rhoA, tr.kf, wh.mass, wh.ksusp, wh.kH)
+    check(s, A, NONUNIFORM[name](np.random.default_rng(5)))
 
 
 def test_model_window_nodes_match_direct_sum():

@@ -235,6 +235,27 @@ static void test_invert(void)
     double tn[3] = {0.1, 0.35, 0.9}; /* non-uniform path */
     wrc_expsum(s, A, w.n, tn, 3, fv);
     for (int j = 0; j < 3; j++) CHECK(fabs(fv[j] - exp(-tn[j])) < 1e-8);
+    /* long non-uniform arrays (interpolated from per-node uniform grids), sorted and not,
+     * and long uniform ones (recurrence, lifetimes, coarse grid) */
+    enum { NL = 3000 };
+    double *tl = malloc(NL * sizeof *tl), *fl = malloc(NL * sizeof *fl);
+    CHECK(tl && fl);
+    if (tl && fl) {
+        for (int pass = 0; pass < 3; pass++) {
+            for (int j = 0; j < NL; j++) {
+                double u = (double)j / (NL - 1);
+                tl[j] = pass == 0 ? 0.5 * pow(10.0, -3.0 + 3.0 * u)           /* geometric */
+                      : pass == 1 ? 0.5 * fmod(0.618034 * j, 1.0) + 1e-3      /* scattered */
+                                  : 1e-3 + 0.499 * u;                          /* uniform */
+            }
+            wrc_expsum(s, A, w.n, tl, NL, fl);
+            double worst = 0.0;
+            for (int j = 0; j < NL; j++) worst = fmax(worst, fabs(fl[j] - exp(-tl[j])));
+            CHECK(worst < 1e-8);
+        }
+    }
+    free(tl);
+    free(fl);
     /* zero-length: nothing read or written */
     wrc_expsum(s, A, 0, t, 5, fv);
     for (int j = 0; j < 5; j++) CHECK(fv[j] == 0.0);
