@@ -276,8 +276,14 @@ int wrc_window_plan(const wrc_window_spec *spec, wrc_window *w);
  * f(t) = sum_k Im(W_k F(s_k) e^{s_k t}) for a real f. */
 int wrc_window_nodes(const wrc_window *w, double complex *s, double complex *W);
 
-/* f[j] = sum_k Im(A_k exp(s_k t[j])), for t[j] >= 0.  Uses a recurrence on
- * uniformly spaced stretches of t; no allocation. */
+/* f[j] = sum_k Im(A_k exp(s_k t[j])) (s [1/s], t [s], f in the units of A).
+ * Uniform t: a recurrence per node with lifetimes (terms below 1e-18 of the
+ * largest at t[0] are dropped), slowly varying terms on a coarser grid with
+ * 24-point Lagrange interpolation (at most 4e-17 of each term).  Other t:
+ * per-node uniform grids interpolated the same way, or one cexp per node and
+ * time for fast short-lived nodes.  No allocation for up to 512 nodes on a
+ * uniform grid of up to about 4000 points (the sweeps); beyond that scratch is
+ * allocated, and without memory it falls back to direct evaluation. */
 void wrc_expsum(const double complex *s, const double complex *A, size_t n,
                 const double *t, size_t nt, double *f);
 void wrc_expsum_add(const double complex *s, const double complex *A, size_t n,
