@@ -506,6 +506,31 @@ def main():
     tgt.append(("sweep 1e4 x 2000 on 2 cores", f"<= {TARGET_SWEEP_S:.0f} s", fmt_time(t_s2[0]),
                 t_s2[0] <= TARGET_SWEEP_S))
 
+    # ---- the exponential sum on non-uniform times (the same nodes and weights as the profile below)
+    A_win = W_nodes * _core.base(s_nodes, 0, 1, *sysp)
+    grids = {"uniform (linspace)": T,
+             "geometric (geomspace)": np.geomspace(T.min(), T.max(), T.size),
+             "random (sorted uniform draws)": np.sort(np.random.default_rng(1).uniform(T.min(), T.max(), T.size))}
+    nu_rows = []
+    for name, tg in grids.items():
+        got = _core.expsum(s_nodes, A_win, tg)
+        ref_np = (np.exp(np.multiply.outer(tg, s_nodes)) @ A_win).imag
+        t_c = timeit(lambda: _core.expsum(s_nodes, A_win, tg), 50 if quick else 300, 5)[0]
+        t_n = timeit(lambda: (np.exp(np.multiply.outer(tg, s_nodes)) @ A_win).imag, 5 if quick else 20, 1)[0]
+        nu_rows.append((name, t_c, t_n, float(np.max(np.abs(got - ref_np)) / np.max(np.abs(ref_np)))))
+    emit(f"## The exponential sum on other time arrays: {s_nodes.size} window nodes x {T.size} times on "
+         f"[{T.min():g}, {T.max():g}] s")
+    emit()
+    emit("| times | _core.expsum | NumPy exp(outer(t, s)) @ A | ratio | max difference / max|f| |")
+    emit("|---|---|---|---|---|")
+    for name, t_c, t_n, dif in nu_rows:
+        emit(f"| {name} | {fmt_time(t_c)} | {fmt_time(t_n)} | {t_n / t_c:.0f} | {dif:.1e} |")
+    emit()
+    emit("- Uniform grids use the recurrence with lifetimes and a coarse grid; other arrays per-node "
+         "uniform grids with 24-point Lagrange interpolation (docs/NUMERICS.md).  The difference is "
+         "rounding: both sides carry it (the terms reach e^9 times their weights).")
+    emit()
+
     # ---- profile of one history
     captured = {}
     real_hb = _core.history_batch

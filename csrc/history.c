@@ -11,6 +11,7 @@
  * at t = tau_g the initial-value theorem.  Left-half-plane poles of the
  * continued transfer function (the contact resonance) are subtracted from
  * the integrand as pole parts and added back exactly. */
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -310,10 +311,13 @@ int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitat
     if (wrc_system_check(sys, &bad) || wrc_excitation_check(ex) || !isfinite(v0) || out < 0 ||
         out >= WRC_NOUT)
         return WRC_EDOM;
-    for (size_t j = 0; j < nt; j++) {
-        if (!isfinite(t[j]) || t[j] > ws->tmax * (1.0 + 1e-12)) return WRC_EDOM;
-        if (j > 0 && t[j] < t[j - 1]) return WRC_EDOM;
-    }
+    /* finite, <= tmax and ascending: branch-free, so that it vectorises (NaN fails
+     * every comparison; -inf can only come first, and t[0] is checked) */
+    double lim = ws->tmax * (1.0 + 1e-12);
+    int badt = nt > 0 && !isfinite(t[0]);
+    for (size_t j = 0; j < nt; j++) badt |= !(t[j] <= lim);
+    for (size_t j = 1; j < nt; j++) badt |= !(t[j] >= t[j - 1]);
+    if (badt) return WRC_EDOM;
     if (ex->n > SIZE_MAX / 2) return WRC_ESIZE;
     group stackg[16];
     group *gr = stackg;
@@ -349,11 +353,18 @@ int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitat
             for (size_t j = 0; j < nt; j++) err[j] = fmax(fabs(err[j] - x[j]), rnd[j]);
         }
     }
-    /* groups just switched on: Talbot, or the initial value at t = tau */
-    for (size_t j = 0; j < nt; j++) {
-        for (size_t gi = 0; gi < ng; gi++) {
+    /* groups just switched on: Talbot, or the initial value at t = tau (the points
+     * t in [tau, tau + tmin) of each group, found by bisection in the sorted t) */
+    for (size_t gi = 0; gi < ng; gi++) {
+        size_t lo = 0, hi = nt; /* first j with t[j] >= tau */
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (t[mid] < gr[gi].tau) lo = mid + 1;
+            else hi = mid;
+        }
+        for (size_t j = lo; j < nt; j++) {
             double tt = t[j] - gr[gi].tau;
-            if (tt < 0.0 || tt >= ws->tmin) continue;
+            if (tt >= ws->tmin) break;
             if (tt == 0.0) {
                 x[j] += gr[gi].d * initial_value(sys, out, 0) + gr[gi].c * initial_value(sys, out, 1) +
                         gr[gi].b * initial_value(sys, out, 2);
@@ -364,8 +375,9 @@ int wrc_history_run(wrc_history_ws *ws, const wrc_system *sys, const wrc_excitat
             }
         }
     }
-    for (size_t j = 0; j < nt && !st; j++)
-        if (!isfinite(x[j])) st = WRC_ERANGE;
+    int badx = 0;
+    for (size_t j = 0; j < nt; j++) badx |= !(fabs(x[j]) <= DBL_MAX); /* NaN or inf; vectorises */
+    if (badx && !st) st = WRC_ERANGE;
 done:
     if (gr != stackg) free(gr);
     return st;

@@ -259,8 +259,8 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
     N = int(np.prod(shape, dtype=np.int64)) if shape else 1
     nt = t.size
     if shape == ():  # one parameter set: no broadcasting machinery
-        params = np.array([[float(p) for p in sysp]])
-        tau, c, d = (np.asarray(a, float).reshape(1, K) for a in (tau, c, d))
+        params = np.array(sysp, dtype=float).reshape(1, 6)
+        tau, c, d = np.array((tau, c, d), dtype=float).reshape(3, 1, K)
         v0 = np.asarray(v0, float).reshape(1)
     else:
         params = np.stack([np.broadcast_to(np.asarray(p, float), shape).ravel() for p in sysp], -1)
@@ -269,7 +269,12 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         d = np.broadcast_to(d, shape + (K,)).reshape(N, K)
         v0 = np.broadcast_to(v0, shape).reshape(N)
     # terms sorted by delay for the C engine
-    if K > 1 and not np.all(tau[:, 1:] >= tau[:, :-1]):
+    if N == 1:
+        tl = tau[0].tolist()
+        unsorted_terms = any(b < a for a, b in zip(tl, tl[1:]))
+    else:
+        unsorted_terms = K > 1 and not np.all(tau[:, 1:] >= tau[:, :-1])
+    if unsorted_terms:
         order = np.argsort(tau, axis=1, kind="stable")
         tau = np.take_along_axis(tau, order, 1)
         c = np.take_along_axis(c, order, 1)
