@@ -418,17 +418,21 @@ static void direct_sum(const double complex *s, const double complex *A, size_t 
     double *la = (n <= 1024) ? labuf : malloc(n * sizeof(double));
     for (size_t k = 0; k < n && la; k++) {
         double a = cabs(A[k]);
-        la[k] = (a > 0.0) ? log(a) : -INFINITY;
+        la[k] = isnan(a) ? a : (a > 0.0) ? log(a) : -INFINITY; /* NaN weights propagate */
     }
     for (size_t j = 0; j < nt; j++) {
+        if (isnan(t[j])) { /* no number for a time that is none */
+            f[j] += NAN;
+            continue;
+        }
         double lmax = -INFINITY;
         for (size_t k = 0; k < n; k++) {
-            double l = la ? la[k] : (cabs(A[k]) > 0.0 ? log(cabs(A[k])) : -INFINITY);
+            double l = la ? la[k] : (cabs(A[k]) > 0.0 ? log(cabs(A[k])) : cabs(A[k]) == 0.0 ? -INFINITY : NAN);
             lmax = fmax(lmax, l + creal(s[k]) * t[j]);
         }
         double lcut = lmax + log(WRC_DROP), acc = 0.0;
         for (size_t k = 0; k < n; k++) {
-            double l = la ? la[k] : (cabs(A[k]) > 0.0 ? log(cabs(A[k])) : -INFINITY);
+            double l = la ? la[k] : (cabs(A[k]) > 0.0 ? log(cabs(A[k])) : cabs(A[k]) == 0.0 ? -INFINITY : NAN);
             double complex x = s[k] * t[j];
             if (l + creal(x) > lcut || isnan(l)) acc += cimag(A[k] * cexp(x));
         }
@@ -508,11 +512,14 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
                            size_t nt, double *f)
 {
     double tlo = INFINITY, thi = -INFINITY;
+    int nan_t = 0;
     for (size_t j = 0; j < nt; j++) {
         tlo = fmin(tlo, t[j]);
         thi = fmax(thi, t[j]);
+        nan_t |= isnan(t[j]);
     }
-    if (nt < WRC_NU_MIN || n < 4 || !(thi > tlo) || !isfinite(thi - tlo)) {
+    /* NaN times (NaN results there) and infinite spans go the direct way */
+    if (nt < WRC_NU_MIN || n < 4 || nan_t || !(thi > tlo) || !isfinite(thi - tlo)) {
         direct_sum(s, A, n, t, nt, f);
         return;
     }
@@ -533,12 +540,16 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
     size_t ndirect = 0;
     for (size_t k = 0; k < n; k++) {
         double a = cabs(A[k]), sr = creal(s[k]), as = cabs(s[k]);
-        double la = (a > 0.0) ? log(a) : -INFINITY;
+        double la = isnan(a) ? a : (a > 0.0) ? log(a) : -INFINITY;
         nd[k].k = k;
         nd[k].g = -1;
-        if (isnan(la) || isnan(sr) || isnan(as) || !isfinite(lmax)) { /* NaN propagates directly */
+        if (isnan(la) || isnan(sr) || isnan(as)) { /* NaN propagates directly */
             nd[k].tend = INFINITY;
             ndirect++;
+            continue;
+        }
+        if (!isfinite(lmax)) { /* every weight is zero (or NaN, above) */
+            nd[k].tend = -INFINITY;
             continue;
         }
         nd[k].tend = (sr < 0.0) ? (lfloor - la) / sr : (la + sr * tlo >= lfloor || sr > 0.0 ? INFINITY : -INFINITY);
@@ -636,6 +647,14 @@ static void expsum_add(const double complex *s, const double complex *A, size_t 
                        const double *t, size_t nt, double *f)
 {
     if (nt == 0 || n == 0) return;
+    /* a NaN node or weight is NaN at every time, whatever the path would drop */
+    int nan_in = 0;
+    for (size_t k = 0; k < n; k++)
+        nan_in |= isnan(creal(s[k])) | isnan(cimag(s[k])) | isnan(creal(A[k])) | isnan(cimag(A[k]));
+    if (nan_in) {
+        for (size_t j = 0; j < nt; j++) f[j] += NAN;
+        return;
+    }
     double h;
     if (is_uniform(t, nt, &h)) uniform_path(s, A, n, t[0], h, nt, f);
     else nonuniform_sum(s, A, n, t, nt, f);

@@ -119,3 +119,28 @@ def test_single_growing_node_is_exact_to_rounding():
     t = np.linspace(0.0, 0.2, 5000)
     ref = np.imag(A[0] * np.exp(s[0] * t))
     assert np.max(np.abs(_core.expsum(s, A, t) - ref)) < 1e-13 * np.max(np.abs(A[0] * np.exp(s[0].real * t)))
+
+
+@pytest.mark.parametrize("nt", [10, 500])
+def test_nan_time_gives_nan_there_only(nt):
+    """A NaN time is no crash and no silent number: NaN at that point, the others unchanged."""
+    rng = np.random.default_rng(2)
+    s, A = random_nodes(rng, 50, 2e-4, 0.2)
+    t = np.sort(rng.uniform(1e-4, 0.2, nt))
+    t_nan = t.copy()
+    t_nan[nt // 2] = np.nan
+    f = _core.expsum(s, A, t_nan)
+    assert np.isnan(f[nt // 2])
+    keep = np.arange(nt) != nt // 2
+    err = np.abs(f[keep] - direct(s, A, t[keep]))
+    assert np.all(err <= bound(s, A, t[keep]))
+
+
+@pytest.mark.parametrize("t", [np.geomspace(1e-4, 0.2, 300), np.geomspace(1e-4, 0.2, 20), np.linspace(0, 0.2, 300)])
+def test_zero_and_nan_weights(t):
+    """Zero weights add nothing (and cost nothing); a NaN weight makes every value NaN."""
+    s = np.linspace(1.0, 500.0, 40) * 1j + 5.0
+    assert np.all(_core.expsum(s, np.zeros(40, complex), t) == 0.0)
+    A = np.zeros(40, complex)
+    A[3] = np.nan
+    assert np.all(np.isnan(_core.expsum(s, A, t)))
