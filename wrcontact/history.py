@@ -172,7 +172,8 @@ def contact_force(t, irregularity=None, speed=22.2, track=None, wheel=None, cont
         contact, v0 = 0 (Fig. 16).  For PiecewiseLinear its own v0 is used with "double".
     outputs : names among "F", "u", "u_dot", "w0", "w0_dot".
     error : bool
-        Also return an error estimate per point (difference from a coarser contour).
+        Also return an error estimate per point [units of each output]: the difference from the
+        next finer contour, or the rounding bound of the contour sum, whichever is larger.
     tol : float
         With error=True, warn (AccuracyWarning) where the estimate exceeds tol * max|F|.
     level : 1..3
