@@ -47,6 +47,7 @@ struct wrc_history_ws {
     double *tmp, *rnd;    /* nt-sized scratch, grown on demand */
     size_t ntmp, nrnd;
 };
+
 /* Initial values x(0+) of L^-1[base(out, kind)] (initial-value theorem). */
 static double initial_value(const wrc_system *sys, int out, int kind)
 {

@@ -357,6 +357,18 @@ static void uniform_sum(const double complex *s, const double complex *A, const 
 #define WRC_LAG_THETA 0.45 /* |s| q h at most this for a term to be interpolated */
 #define WRC_QMAX 32
 
+/* Barycentric weights of the 24-point stencil 0..23:
+ * lam_m = 1 / prod_{l != m} (m - l) = (-1)^(23-m) / (m! (23-m)!). */
+static void lagrange_lambda(double lam[WRC_LAG])
+{
+    for (int m = 0; m < WRC_LAG; m++) {
+        double p = 1.0;
+        for (int l = 0; l < WRC_LAG; l++)
+            if (l != m) p *= (double)(m - l);
+        lam[m] = 1.0 / p;
+    }
+}
+
 /* f[c q] += sum_m w[m] g[c + m], c < ncr (f already offset by r): for all
  * cells at once, so it vectorises over c without a reduction. */
 WRC_CLONES
@@ -391,12 +403,7 @@ static int coarse_sum(const double complex *s, const double complex *A, node_inf
      * 0..23, barycentric: w_m = P(u) lam_m / (u - m), P(u) = prod_l (u - l),
      * lam_m = 1 / prod_{l != m} (m - l) = (-1)^(23-m) / (m! (23-m)!) */
     double lam[WRC_LAG], wl[WRC_QMAX][WRC_LAG];
-    for (int m = 0; m < WRC_LAG; m++) {
-        double p = 1.0;
-        for (int l = 0; l < WRC_LAG; l++)
-            if (l != m) p *= (double)(m - l);
-        lam[m] = 1.0 / p;
-    }
+    lagrange_lambda(lam);
     for (size_t r = 1; r < q; r++) {
         double u = (double)(WRC_LAG / 2 - 1) + (double)r / (double)q, P = 1.0;
         for (int l = 0; l < WRC_LAG; l++) P *= u - (double)l;
@@ -537,7 +544,6 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
         if (a > 0.0) lmax = fmax(lmax, log(a) + creal(s[k]) * tlo);
     }
     double lfloor = lmax + log(WRC_DROP), h0 = (thi - tlo) / 64.0;
-    size_t ndirect = 0;
     for (size_t k = 0; k < n; k++) {
         double a = cabs(A[k]), sr = creal(s[k]), as = cabs(s[k]);
         double la = isnan(a) ? a : (a > 0.0) ? log(a) : -INFINITY;
@@ -545,7 +551,6 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
         nd[k].g = -1;
         if (isnan(la) || isnan(sr) || isnan(as)) { /* NaN propagates directly */
             nd[k].tend = INFINITY;
-            ndirect++;
             continue;
         }
         if (!isfinite(lmax)) { /* every weight is zero (or NaN, above) */
@@ -561,7 +566,6 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
         double ntarget = (double)nt * (span / (thi - tlo)) + 1.0; /* about, for a roughly even spread */
         /* a grid point costs about 1/50 of a direct cexp */
         if (as * hg <= WRC_LAG_THETA && npts < 50.0 * ntarget && npts < 4e6) nd[k].g = g;
-        else ndirect++;
     }
     qsort(nd, n, sizeof *nd, by_level);
     /* Merge a level into the next finer one when that grid covers its span and the
@@ -596,15 +600,8 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
         for (size_t j = 0; j < nt; j++)
             if (t[j] <= nd[pos].tend) f[j] += cimag(A[k] * cexp(s[k] * t[j]));
     }
-    (void)ndirect;
-    /* barycentric weights lam_m = 1 / prod_{l != m} (m - l) of the 24-point stencil */
     double lam[WRC_LAG];
-    for (int m = 0; m < WRC_LAG; m++) {
-        double p = 1.0;
-        for (int l = 0; l < WRC_LAG; l++)
-            if (l != m) p *= (double)(m - l);
-        lam[m] = 1.0 / p;
-    }
+    lagrange_lambda(lam);
     while (pos < n) {
         int g = nd[pos].g;
         size_t m = 0;
