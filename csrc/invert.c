@@ -617,8 +617,7 @@ static void nonuniform_sum(const double complex *s, const double complex *A, siz
         size_t ncg = (size_t)ceil((tend - tlo) / hg) + 2 * (WRC_LAG / 2) + 1;
         double *gv = calloc(ncg, sizeof *gv);
         if (!gv) { /* no memory for this grid: its nodes directly */
-            for (size_t i = 0; i < m; i++)
-                for (size_t j = 0; j < nt; j++) f[j] += cimag(Ag[i] * cexp(sg[i] * t[j]));
+            direct_sum(sg, Ag, m, t, nt, f);
             continue;
         }
         uniform_path(sg, Ag, m, tc0, hg, ncg, gv);
@@ -682,9 +681,8 @@ static void uniform_path(const double complex *s, const double complex *A, size_
         nd[k].la = (a2 > 1e-290 && a2 < 1e290) ? 0.5 * log(a2) : (a2 > 0.0 || xr != 0.0 || xi != 0.0)
                                                                         ? log(cabs(A[k]))
                                                                         : -INFINITY;
-        double a = (nd[k].la > -INFINITY) ? 1.0 : 0.0;
         nd[k].as = sqrt(sr * sr + si * si);
-        if (a > 0.0) lmax = fmax(lmax, nd[k].la + sr * t0);
+        if (nd[k].la > -INFINITY) lmax = fmax(lmax, nd[k].la + sr * t0);
     }
     if (!isfinite(lmax)) goto done;
     double lfloor = lmax + log(WRC_DROP);
